@@ -1,0 +1,17 @@
+//! TrilayerActuator: an FMI 2.0 Co-Simulation FMU of an ultrathin conducting-polymer
+//! trilayer actuator (PEDOT / NBR-PEO / PEDOT), after Nguyen et al., "Non-linear dynamic
+//! modeling of ultrathin conducting polymer actuators including inertial effects".
+//!
+//! Module map:
+//! - [`model`]: the physics (MODEL.md), safe Rust, usable without FMI;
+//! - [`solver`]: the stiff Rosenbrock integrator, safe Rust, knows no physics;
+//! - [`simulation`]: model + solver + inputs: one co-simulation instance's numerics;
+//! - [`variables`]: the single source of truth for every FMI variable;
+//! - `fmi2`: the C ABI (the only `unsafe` code), knows no physics.
+
+pub mod model;
+pub mod simulation;
+pub mod solver;
+pub mod variables;
+
+pub mod fmi2;

@@ -1,0 +1,50 @@
+//! What the model reports (MODEL.md §6 and §7).
+
+/// Number of stations along the beam for `v`, `shape_x`, `shape_y` (k = 0..10).
+pub const STATIONS: usize = 11;
+
+/// Outputs at one instant (MODEL.md §6). All SI.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Outputs {
+    /// Terminal current, A.
+    pub i: f64,
+    /// Tip angle φ_n, rad.
+    pub theta_tip: f64,
+    /// Tip position in the clamp frame, m.
+    pub x_tip: f64,
+    pub y_tip: f64,
+    /// Total charge Σ Q_i, C.
+    pub q: f64,
+    /// Bending strain h·θ_tip/(2L).
+    pub strain: f64,
+    /// Energies, J (MODEL.md §6).
+    pub w_in: f64,
+    pub w_joule: f64,
+    pub e_el: f64,
+    pub w_act: f64,
+    pub w_ext: f64,
+    pub e_kin: f64,
+    pub e_pot: f64,
+    pub w_damp: f64,
+    pub w_mod: f64,
+    /// Local voltage at x = kL/10, V.
+    pub v: [f64; STATIONS],
+    /// Centreline at arc length kL/10, m.
+    pub shape_x: [f64; STATIONS],
+    pub shape_y: [f64; STATIONS],
+}
+
+/// Constants calculated once at initialization, at u = 0 (MODEL.md §7).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Constants {
+    /// f_1, f_2, f_3, Hz (0 for a missing mode when n < 3).
+    pub f: [f64; 3],
+    /// Time constants of Table 1, s.
+    pub tau_d: f64,
+    pub tau_s: f64,
+    pub tau_l: f64,
+    /// Bending stiffness at u = 0, N·m².
+    pub ei: f64,
+    /// Stiffness-proportional damping factor β = 2ζ/ω₁, s.
+    pub beta: f64,
+}

@@ -1,0 +1,85 @@
+//! Every parameter of the model (MODEL.md §1–§5): meaning, unit, default and source.
+//!
+//! Field names are the FMI parameter names of `src/variables.rs`. Polynomial laws are
+//! stored as coefficients in ascending powers, SI units (MODEL.md §2).
+
+/// The parameters of one trilayer actuator. `Default` gives MODEL.md's defaults.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Params {
+    /// Number of spring-damper elements (SDE); n + 1 rigid elements. MODEL.md §1. Default 5.
+    pub n: usize,
+    /// Free length, m. Default 5 mm (§4 of the paper).
+    pub l: f64,
+    /// Width, m. Default 1 mm.
+    pub b: f64,
+    /// Thickness of one PEDOT electrode, m. Default 3.5 µm.
+    pub h_p: f64,
+    /// Thickness of the solid polymer electrolyte, m. Default 10 µm.
+    pub h_s: f64,
+    /// Beam density, kg/m³. Table 3: 2000.
+    pub rho: f64,
+    /// SPE Young's modulus, Pa. Table 3: 329 kPa.
+    pub e_s: f64,
+    /// Strain-to-charge ratio, m³/C. Table 3: 3.6e-10.
+    pub alpha: f64,
+    /// SPE ionic conductivity, S/m. Table 2: 0.038.
+    pub sigma_s: f64,
+    /// Top PEDOT ionic conductivity, S/m (only in τ_D). Table 2: 0.025.
+    pub sigma_i_top: f64,
+    /// Bottom PEDOT ionic conductivity, S/m (reported only). Table 2: 0.030.
+    pub sigma_i_bot: f64,
+    /// Damping ratio of the first bending mode. Table 3: 0.39.
+    pub zeta: f64,
+    /// Initial curvature, 1/m. Default 0 (MODEL.md §5).
+    pub kappa0: f64,
+    /// Drop the inertia ("mass removed", Fig. 14b). Default false.
+    pub massless: bool,
+    /// σ_top(u), S/m, argument u clamped to [u_fit_min, u_fit_max]. Table 3 (S/cm → S/m).
+    pub c_sigma_top: [f64; 4],
+    /// σ_bot(−u), S/m, argument −u clamped to [u_fit_min, u_fit_max]. Table 3.
+    pub c_sigma_bot: [f64; 4],
+    /// C_V(window), F/m³, window = 2|u| clamped to [window_fit_min, window_fit_max]. Eq. 17.
+    pub c_c_v: [f64; 7],
+    /// E_P(u), Pa, argument u clamped to [u_fit_min, u_fit_max]. Table 3 (MPa → Pa).
+    pub c_e_p: [f64; 4],
+    /// Lower end of the fitted voltage range of σ and E_P, V. Default −1.5.
+    pub u_fit_min: f64,
+    /// Upper end of the fitted voltage range of σ and E_P, V. Default 1.5.
+    pub u_fit_max: f64,
+    /// Lower end of the fitted potential window of C_V, V. Default 0.5.
+    pub window_fit_min: f64,
+    /// Upper end of the fitted potential window of C_V, V. Default 3.3.
+    pub window_fit_max: f64,
+    /// Relative tolerance of the integrator when the importer defines none. Default 1e-6.
+    pub rtol: f64,
+}
+
+impl Default for Params {
+    fn default() -> Self {
+        Self {
+            n: 5,
+            l: 5e-3,
+            b: 1e-3,
+            h_p: 3.5e-6,
+            h_s: 10e-6,
+            rho: 2000.0,
+            e_s: 329e3,
+            alpha: 3.6e-10,
+            sigma_s: 0.038,
+            sigma_i_top: 0.025,
+            sigma_i_bot: 0.030,
+            zeta: 0.39,
+            kappa0: 0.0,
+            massless: false,
+            c_sigma_top: [749.0, 989.0, 276.0, -262.0],
+            c_sigma_bot: [5910.0, 5170.0, 110.0, -1660.0],
+            c_c_v: [6.9e7, -1.7e8, 3.4e8, -2.8e8, 1.1e8, -1.9e7, 1.1e6],
+            c_e_p: [22.7e6, -0.63e6, -0.19e6, -0.23e6],
+            u_fit_min: -1.5,
+            u_fit_max: 1.5,
+            window_fit_min: 0.5,
+            window_fit_max: 3.3,
+            rtol: 1e-6,
+        }
+    }
+}

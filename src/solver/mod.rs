@@ -1,0 +1,99 @@
+//! The stiff integrator: a Rosenbrock method written for this job on nalgebra.
+//!
+//! The solver knows nothing about trilayers or FMI. It integrates any [`OdeSystem`]
+//! `y' = f(t, y)`, where the system owns its Jacobian and the linear algebra of the
+//! iteration matrix `W = c·I − J` (`c = 1/(γh)`), so that a model can exploit its
+//! block structure while a plain dense system ([`DenseSystem`]) serves the tests.
+//!
+//! Contract (shared by every module; see also `src/simulation.rs`):
+//! - `advance_to(sys, t_end, max_steps)` integrates from the current time to exactly
+//!   `t_end`, never past it, and returns the statistics of the call;
+//! - on any error the last accepted state (time, `y`, step size) is left intact;
+//! - the complete integrator state is plain data ([`IntegratorState`]) that can be copied
+//!   and turned into bytes and back, so that a restored run continues bit for bit;
+//! - nothing is allocated per step: all workspace is allocated by `new`.
+
+/// A first-order system `y' = f(t, y)` together with the linear algebra the
+/// Rosenbrock method needs. Every method is called with slices of length [`OdeSystem::dim`].
+pub trait OdeSystem {
+    /// Number of states.
+    fn dim(&self) -> usize;
+    /// `f ← f(t, y)`.
+    fn rhs(&mut self, t: f64, y: &[f64], f: &mut [f64]);
+    /// `dfdt ← ∂f/∂t (t, y)` (zero for an autonomous system; for the trilayer it is the
+    /// input ramp of `fmi2SetRealInputDerivatives`).
+    fn time_derivative(&mut self, t: f64, y: &[f64], dfdt: &mut [f64]);
+    /// Evaluate the Jacobian `J = ∂f/∂y` at `(t, y)` and keep it for `factorize`.
+    fn jacobian(&mut self, t: f64, y: &[f64]);
+    /// Factorize `W = c·I − J` with the kept Jacobian. Returns `false` when `W` is
+    /// singular (or not finite); the solver then shrinks the step.
+    fn factorize(&mut self, c: f64) -> bool;
+    /// `b ← W⁻¹ b` with the last successful factorization.
+    fn solve(&mut self, b: &mut [f64]);
+}
+
+/// Counters of the work done, for benchmarks and the FMU's solver log.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Accepted steps.
+    pub steps: u64,
+    /// Rejected steps (error too large, singular `W`, or non-finite stage values).
+    pub rejected: u64,
+    /// Evaluations of `f`.
+    pub rhs_evals: u64,
+    /// Jacobian evaluations.
+    pub jac_evals: u64,
+    /// Factorizations of the iteration matrix.
+    pub lu_decomps: u64,
+    /// Linear solves with a factorized iteration matrix.
+    pub solves: u64,
+}
+
+/// Why an integration stopped. The integrator keeps the last accepted state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SolverError {
+    /// The step size fell below what the floating-point time can resolve.
+    StepSizeTooSmall { time: f64, h: f64 },
+    /// More than `max_steps` steps were needed in one `advance_to` call.
+    TooManySteps { time: f64, max_steps: u64 },
+    /// Too many consecutive rejections.
+    TooManyRejections { time: f64, rejections: u32 },
+    /// The iteration matrix stayed singular while the step was shrunk.
+    SingularMatrix { time: f64, h: f64 },
+    /// `f` or the state became NaN or infinite and shrinking the step did not help.
+    NonFinite { time: f64 },
+    /// `t_end` lies before the current time, or is not finite.
+    InvalidTarget { time: f64, t_end: f64 },
+}
+
+impl std::fmt::Display for SolverError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Self::StepSizeTooSmall { time, h } => {
+                write!(f, "step size {h:e} s too small at t = {time} s")
+            }
+            Self::TooManySteps { time, max_steps } => {
+                write!(f, "more than {max_steps} solver steps in one communication step (at t = {time} s)")
+            }
+            Self::TooManyRejections { time, rejections } => {
+                write!(f, "{rejections} consecutive rejected steps at t = {time} s")
+            }
+            Self::SingularMatrix { time, h } => {
+                write!(f, "singular iteration matrix at t = {time} s (h = {h:e} s)")
+            }
+            Self::NonFinite { time } => write!(f, "non-finite state or derivative at t = {time} s"),
+            Self::InvalidTarget { time, t_end } => {
+                write!(f, "cannot integrate from t = {time} s to t = {t_end} s")
+            }
+        }
+    }
+}
+
+impl std::error::Error for SolverError {}
+
+/// Error weights: component `i` is measured against `atol[i] + rtol·|y_i|`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tolerances {
+    pub rtol: f64,
+    pub atol: Vec<f64>,
+}
