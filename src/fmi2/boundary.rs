@@ -1,0 +1,314 @@
+//! The unsafe boundary: instance and FMU-state handles, NULL/length helpers and the panic
+//! boundary around every entry point (after rustls-ffi's `ffi_panic_boundary!`).
+//!
+//! - An `fmi2Component` is a `Box<InstanceHandle>` turned into a raw pointer; an
+//!   `fmi2FMUstate` a `Box<StateHandle>`. Each starts with a magic number that is checked
+//!   on every call and cleared on free: a pointer that is not ours, or one already freed
+//!   and reused, is refused instead of being used (a best-effort check: reading 8 bytes
+//!   behind a wild pointer is all it can do).
+//! - A panic inside a call is caught, logged as fmi2Fatal, and leaves the instance in the
+//!   `fatal` state, in which every later call is refused (fmi2Error) until it is freed.
+//! - A NULL array with length 0 is an empty slice; NULL with length > 0 is fmi2Error with
+//!   a message naming the argument.
+
+use std::any::Any;
+use std::ffi::{c_char, CStr};
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use super::categories::Category;
+use super::instance::{Dynamic, Failure, FmiResult, Instance};
+use super::state_machine::{check, Call, MachineState};
+use super::types::fmi2Status::{self, *};
+use super::types::{fmi2Component, fmi2FMUstate};
+
+const INSTANCE_MAGIC: u64 = 0x5452_494c_4159_4552; // "TRILAYER"
+const STATE_MAGIC: u64 = 0x5452_494c_5354_4154; // "TRILSTAT"
+
+#[repr(C)]
+pub struct InstanceHandle {
+    magic: u64,
+    instance: Instance,
+}
+
+#[repr(C)]
+pub struct StateHandle {
+    magic: u64,
+    pub state: Dynamic,
+}
+
+pub fn into_component(instance: Instance) -> fmi2Component {
+    Box::into_raw(Box::new(InstanceHandle {
+        magic: INSTANCE_MAGIC,
+        instance,
+    })) as fmi2Component
+}
+
+/// # Safety
+/// `c` is NULL or a pointer returned by [`into_component`] (or a dangling/foreign pointer
+/// to readable memory, which the magic number then refuses).
+unsafe fn handle<'a>(c: fmi2Component) -> Option<&'a mut InstanceHandle> {
+    let h = c as *mut InstanceHandle;
+    if h.is_null() || !h.is_aligned() {
+        return None;
+    }
+    // SAFETY: non-null and aligned; the caller promises it points to readable memory of an
+    // InstanceHandle of ours, which the magic number confirms before anything else is used.
+    let h = unsafe { &mut *h };
+    (h.magic == INSTANCE_MAGIC).then_some(h)
+}
+
+/// `fmi2FreeInstance`: frees in every state; NULL and foreign pointers are ignored.
+///
+/// # Safety
+/// As [`handle`]; `c` is not used again by the importer.
+pub unsafe fn free_component(c: fmi2Component) {
+    // SAFETY: forwarded contract of this function.
+    if unsafe { handle(c) }.is_none() {
+        return;
+    }
+    let h = c as *mut InstanceHandle;
+    // SAFETY: `h` came from Box::into_raw in into_component (magic checked); clearing the
+    // magic first makes a second free of the same pointer a no-op if the memory was not
+    // reused meanwhile.
+    unsafe {
+        (*h).magic = 0;
+        let boxed = Box::from_raw(h);
+        // Dropping user data cannot panic in practice; if it did, leak rather than abort.
+        let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
+    }
+}
+
+fn panic_text(payload: &(dyn Any + Send)) -> String {
+    if let Some(s) = payload.downcast_ref::<&str>() {
+        (*s).to_string()
+    } else if let Some(s) = payload.downcast_ref::<String>() {
+        s.clone()
+    } else {
+        "unknown panic payload".to_string()
+    }
+}
+
+fn category_of(status: fmi2Status) -> Category {
+    match status {
+        fmi2Warning => Category::StatusWarning,
+        fmi2Discard => Category::StatusDiscard,
+        fmi2Fatal => Category::StatusFatal,
+        _ => Category::StatusError,
+    }
+}
+
+/// Run `f` on the instance behind `c`, after the state-machine check, inside the panic
+/// boundary; log a failure with the function name and return its status.
+///
+/// # Safety
+/// As [`handle`]. `f` may do unsafe pointer work on the call's other arguments.
+pub unsafe fn guarded(
+    c: fmi2Component,
+    call: Call,
+    f: impl FnOnce(&mut Instance) -> FmiResult,
+) -> fmi2Status {
+    // SAFETY: forwarded contract of this function.
+    let Some(h) = (unsafe { handle(c) }) else {
+        // No instance, so no logger to tell: the status is all the importer gets.
+        return fmi2Error;
+    };
+    let instance = &mut h.instance;
+    if let Err(text) = check(call, instance.d.machine) {
+        instance.logger.log(fmi2Error, Category::StatusError, &text);
+        return fmi2Error;
+    }
+    run(instance, call, f)
+}
+
+/// [`guarded`] without the state-machine check, for a function whose only answer is an
+/// explanation (fmi2CancelStep). A broken (fatal) instance is still refused.
+///
+/// # Safety
+/// As [`guarded`].
+pub unsafe fn guarded_unchecked(
+    c: fmi2Component,
+    call: Call,
+    f: impl FnOnce(&mut Instance) -> FmiResult,
+) -> fmi2Status {
+    // SAFETY: forwarded contract of this function.
+    let Some(h) = (unsafe { handle(c) }) else {
+        return fmi2Error;
+    };
+    let instance = &mut h.instance;
+    if instance.d.machine == MachineState::Fatal {
+        if let Err(text) = check(call, MachineState::Fatal) {
+            instance.logger.log(fmi2Error, Category::StatusError, &text);
+        }
+        return fmi2Error;
+    }
+    run(instance, call, f)
+}
+
+fn run(
+    instance: &mut Instance,
+    call: Call,
+    f: impl FnOnce(&mut Instance) -> FmiResult,
+) -> fmi2Status {
+    instance.call = call.name();
+    match catch_unwind(AssertUnwindSafe(|| f(&mut *instance))) {
+        Ok(Ok(status)) => status,
+        Ok(Err(Failure { status, message })) => {
+            instance.logger.log(
+                status,
+                category_of(status),
+                &format!("{}: {message}", call.name()),
+            );
+            status
+        }
+        Err(payload) => {
+            instance.d.machine = MachineState::Fatal;
+            instance.logger.log(
+                fmi2Fatal,
+                Category::StatusFatal,
+                &format!(
+                    "{}: internal error (panic: {}); the instance is unusable, free it",
+                    call.name(),
+                    panic_text(payload.as_ref())
+                ),
+            );
+            fmi2Fatal
+        }
+    }
+}
+
+/// `fmi2Instantiate`'s panic boundary: a panic returns NULL.
+pub fn guarded_instantiate(f: impl FnOnce() -> fmi2Component) -> fmi2Component {
+    catch_unwind(AssertUnwindSafe(f)).unwrap_or(std::ptr::null_mut())
+}
+
+// ---- argument helpers ------------------------------------------------------------------
+
+/// `ptr[0..n]` as a slice; NULL is fine only with `n == 0`.
+///
+/// # Safety
+/// If non-null, `ptr` points to `n` initialized, aligned `T`s that stay valid and are not
+/// written during the call (the FMI contract for input arrays).
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, arg: &str) -> Result<&'a [T], Failure> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    if ptr.is_null() {
+        return Err(Failure::error(format!(
+            "argument {arg} is NULL but its length is {n}"
+        )));
+    }
+    if !ptr.is_aligned()
+        || n.checked_mul(size_of::<T>())
+            .filter(|&b| b <= isize::MAX as usize)
+            .is_none()
+    {
+        return Err(Failure::error(format!(
+            "argument {arg}: invalid pointer or length {n}"
+        )));
+    }
+    // SAFETY: non-null, aligned, size fits isize; validity per the caller's contract.
+    Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
+}
+
+/// `ptr[0..n]` as a mutable slice; NULL is fine only with `n == 0`.
+///
+/// # Safety
+/// If non-null, `ptr` points to `n` writable, aligned `T`s not aliased during the call.
+pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, arg: &str) -> Result<&'a mut [T], Failure> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    if ptr.is_null() {
+        return Err(Failure::error(format!(
+            "argument {arg} is NULL but its length is {n}"
+        )));
+    }
+    if !ptr.is_aligned()
+        || n.checked_mul(size_of::<T>())
+            .filter(|&b| b <= isize::MAX as usize)
+            .is_none()
+    {
+        return Err(Failure::error(format!(
+            "argument {arg}: invalid pointer or length {n}"
+        )));
+    }
+    // SAFETY: non-null, aligned, size fits isize; validity and exclusivity per the caller.
+    Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
+}
+
+/// A single output argument (`size_t*`, `fmi2Real*`, ...).
+///
+/// # Safety
+/// If non-null, `ptr` is writable and aligned.
+pub unsafe fn out_ref<'a, T>(ptr: *mut T, arg: &str) -> Result<&'a mut T, Failure> {
+    if ptr.is_null() || !ptr.is_aligned() {
+        return Err(Failure::error(format!("argument {arg} is NULL")));
+    }
+    // SAFETY: non-null and aligned; writable per the caller's contract.
+    Ok(unsafe { &mut *ptr })
+}
+
+/// A C string argument as UTF-8 text.
+///
+/// # Safety
+/// If non-null, `ptr` points to a NUL-terminated string valid during the call.
+pub unsafe fn text<'a>(ptr: *const c_char, arg: &str) -> Result<&'a str, Failure> {
+    if ptr.is_null() {
+        return Err(Failure::error(format!("argument {arg} is NULL")));
+    }
+    // SAFETY: non-null and NUL-terminated per the caller's contract.
+    let s = unsafe { CStr::from_ptr(ptr) };
+    s.to_str()
+        .map_err(|_| Failure::error(format!("argument {arg} is not UTF-8")))
+}
+
+// ---- FMU states ---------------------------------------------------------------------------
+
+pub fn into_fmu_state(state: Dynamic) -> fmi2FMUstate {
+    Box::into_raw(Box::new(StateHandle {
+        magic: STATE_MAGIC,
+        state,
+    })) as fmi2FMUstate
+}
+
+/// The FMU state behind `s`.
+///
+/// # Safety
+/// `s` is NULL or a pointer from [`into_fmu_state`] not yet freed (or a foreign pointer to
+/// readable memory, which the magic number refuses).
+pub unsafe fn fmu_state<'a>(s: fmi2FMUstate, arg: &str) -> Result<&'a mut StateHandle, Failure> {
+    let h = s as *mut StateHandle;
+    if h.is_null() {
+        return Err(Failure::error(format!("argument {arg} is NULL")));
+    }
+    if !h.is_aligned() {
+        return Err(Failure::error(format!(
+            "argument {arg} is not an FMU state of this FMU"
+        )));
+    }
+    // SAFETY: non-null, aligned, readable per the caller; the magic confirms it is ours.
+    let h = unsafe { &mut *h };
+    if h.magic != STATE_MAGIC {
+        return Err(Failure::error(format!(
+            "argument {arg} is not an FMU state of this FMU (or was freed)"
+        )));
+    }
+    Ok(h)
+}
+
+/// `fmi2FreeFMUstate` of `*s`: NULL is a no-op; `*s` is set to NULL.
+///
+/// # Safety
+/// As [`fmu_state`] for `*s`.
+pub unsafe fn free_fmu_state(s: &mut fmi2FMUstate) -> Result<(), Failure> {
+    if s.is_null() {
+        return Ok(());
+    }
+    // SAFETY: forwarded contract.
+    let h = unsafe { fmu_state(*s, "*FMUstate") }?;
+    h.magic = 0;
+    // SAFETY: the magic proved `*s` came from Box::into_raw in into_fmu_state.
+    drop(unsafe { Box::from_raw(*s as *mut StateHandle) });
+    *s = std::ptr::null_mut();
+    Ok(())
+}

@@ -1,0 +1,281 @@
+//! The FMI 2.0 Co-Simulation call-order state machine (spec 4.2.4, "state machine of
+//! calling sequence from master to slave") as data: one const table of allowed states
+//! per function, and one check.
+//!
+//! Deviations from the spec's table, both towards importers as they really are
+//! (FMI-NOTES items 1 and 8):
+//! - `fmi2Get*` is also accepted in `instantiated`: it returns start values, parameters,
+//!   and the initial outputs computed from them (the compliance checker and FMPy's
+//!   `get_start_values` read before initialization).
+//! - `fmi2Set*` of inputs is accepted in `instantiated` (the spec's `instantiated` row
+//!   already allows `initial=exact|approx`, and importers set inputs there too).
+//!
+//! Which *variable* may be set in which state is decided per variable in `instance.rs`.
+//!
+//! `fmi2FreeInstance` is not in the table: it frees in every state, because refusing it
+//! would leak the instance.
+
+/// A state of the Co-Simulation state machine.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum MachineState {
+    Start = 0,
+    Instantiated = 1,
+    InitializationMode = 2,
+    StepComplete = 3,
+    StepInProgress = 4,
+    StepFailed = 5,
+    StepCanceled = 6,
+    Terminated = 7,
+    Error = 8,
+    Fatal = 9,
+}
+
+impl MachineState {
+    pub const ALL: [MachineState; 10] = [
+        MachineState::Start,
+        MachineState::Instantiated,
+        MachineState::InitializationMode,
+        MachineState::StepComplete,
+        MachineState::StepInProgress,
+        MachineState::StepFailed,
+        MachineState::StepCanceled,
+        MachineState::Terminated,
+        MachineState::Error,
+        MachineState::Fatal,
+    ];
+
+    const fn bit(self) -> u16 {
+        1 << self as u8
+    }
+
+    /// The spec's name of the state, as used in log messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            MachineState::Start => "start",
+            MachineState::Instantiated => "instantiated",
+            MachineState::InitializationMode => "initializationMode",
+            MachineState::StepComplete => "stepComplete",
+            MachineState::StepInProgress => "stepInProgress",
+            MachineState::StepFailed => "stepFailed",
+            MachineState::StepCanceled => "stepCanceled",
+            MachineState::Terminated => "terminated",
+            MachineState::Error => "error",
+            MachineState::Fatal => "fatal",
+        }
+    }
+
+    /// For FMU-state serialization.
+    pub fn to_byte(self) -> u8 {
+        self as u8
+    }
+
+    pub fn from_byte(b: u8) -> Option<MachineState> {
+        MachineState::ALL.get(b as usize).copied()
+    }
+}
+
+/// Every FMI 2.0 CS function that takes an instance (plus `fmi2Instantiate`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Call {
+    GetTypesPlatform,
+    GetVersion,
+    SetDebugLogging,
+    Instantiate,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetReal,
+    GetInteger,
+    GetBoolean,
+    GetString,
+    SetReal,
+    SetInteger,
+    SetBoolean,
+    SetString,
+    GetFMUstate,
+    SetFMUstate,
+    FreeFMUstate,
+    SerializedFMUstateSize,
+    SerializeFMUstate,
+    DeSerializeFMUstate,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+    GetRealStatus,
+    GetIntegerStatus,
+    GetBooleanStatus,
+    GetStringStatus,
+}
+
+use MachineState as S;
+
+const fn mask(states: &[MachineState]) -> u16 {
+    let mut m = 0;
+    let mut k = 0;
+    while k < states.len() {
+        m |= states[k].bit();
+        k += 1;
+    }
+    m
+}
+
+/// Every state but `start` and `fatal`.
+const ALIVE: u16 = mask(&[
+    S::Instantiated,
+    S::InitializationMode,
+    S::StepComplete,
+    S::StepInProgress,
+    S::StepFailed,
+    S::StepCanceled,
+    S::Terminated,
+    S::Error,
+]);
+/// Every state in which the instance exists and is not busy or broken.
+const IDLE: u16 = mask(&[
+    S::Instantiated,
+    S::InitializationMode,
+    S::StepComplete,
+    S::StepFailed,
+    S::StepCanceled,
+    S::Terminated,
+    S::Error,
+]);
+const GET: u16 = IDLE;
+const SET: u16 = mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+const STATUS: u16 = mask(&[
+    S::StepComplete,
+    S::StepInProgress,
+    S::StepFailed,
+    S::Terminated,
+]);
+
+/// The allowed states of each [`Call`], indexed by `Call as usize`.
+const ALLOWED: [u16; 33] = [
+    /* GetTypesPlatform */ u16::MAX,
+    /* GetVersion */ u16::MAX,
+    /* SetDebugLogging */ ALIVE,
+    /* Instantiate */ mask(&[S::Start]),
+    /* SetupExperiment */ mask(&[S::Instantiated]),
+    /* EnterInitializationMode */ mask(&[S::Instantiated]),
+    /* ExitInitializationMode */ mask(&[S::InitializationMode]),
+    /* Terminate */ mask(&[S::StepComplete, S::StepFailed]),
+    /* Reset */ IDLE,
+    /* GetReal */ GET,
+    /* GetInteger */ GET,
+    /* GetBoolean */ GET,
+    /* GetString */ GET,
+    /* SetReal */ SET,
+    /* SetInteger */ SET,
+    /* SetBoolean */ SET,
+    /* SetString */ SET,
+    /* GetFMUstate */ IDLE,
+    /* SetFMUstate */ IDLE,
+    /* FreeFMUstate */ IDLE,
+    /* SerializedFMUstateSize */ IDLE,
+    /* SerializeFMUstate */ IDLE,
+    /* DeSerializeFMUstate */ IDLE,
+    /* GetDirectionalDerivative */
+    mask(&[
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+    ]),
+    /* SetRealInputDerivatives */ SET,
+    /* GetRealOutputDerivatives */
+    mask(&[
+        S::StepComplete,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+    ]),
+    /* DoStep */ mask(&[S::StepComplete]),
+    /* CancelStep */ mask(&[S::StepInProgress]),
+    /* GetStatus */ STATUS,
+    /* GetRealStatus */ STATUS,
+    /* GetIntegerStatus */ STATUS,
+    /* GetBooleanStatus */ STATUS,
+    /* GetStringStatus */ STATUS,
+];
+
+impl Call {
+    /// The C name of the function.
+    pub fn name(self) -> &'static str {
+        // The enum follows FMI2_CS_FUNCTION_NAMES with fmi2FreeInstance left out.
+        let k = self as usize;
+        let k = if k >= 4 { k + 1 } else { k };
+        super::types::FMI2_CS_FUNCTION_NAMES[k]
+    }
+
+    pub fn allowed_in(self, state: MachineState) -> bool {
+        ALLOWED[self as usize] & state.bit() != 0
+    }
+}
+
+/// The one check: `Err` holds the log text of an illegal call.
+pub fn check(call: Call, state: MachineState) -> Result<(), String> {
+    if call.allowed_in(state) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{}: illegal call sequence (state {})",
+            call.name(),
+            state.name()
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_follow_the_header_order() {
+        assert_eq!(Call::GetTypesPlatform.name(), "fmi2GetTypesPlatform");
+        assert_eq!(Call::Instantiate.name(), "fmi2Instantiate");
+        assert_eq!(Call::SetupExperiment.name(), "fmi2SetupExperiment");
+        assert_eq!(
+            Call::GetDirectionalDerivative.name(),
+            "fmi2GetDirectionalDerivative"
+        );
+        assert_eq!(Call::DoStep.name(), "fmi2DoStep");
+        assert_eq!(Call::GetStringStatus.name(), "fmi2GetStringStatus");
+    }
+
+    #[test]
+    fn key_rows_of_the_spec_table() {
+        assert!(check(Call::DoStep, S::StepComplete).is_ok());
+        for s in MachineState::ALL {
+            if s != S::StepComplete {
+                assert!(check(Call::DoStep, s).is_err());
+            }
+        }
+        assert_eq!(
+            check(Call::DoStep, S::Instantiated).unwrap_err(),
+            "fmi2DoStep: illegal call sequence (state instantiated)"
+        );
+        assert!(check(Call::Terminate, S::StepFailed).is_ok());
+        assert!(check(Call::Terminate, S::Terminated).is_err());
+        assert!(check(Call::Reset, S::Instantiated).is_ok());
+        assert!(check(Call::Reset, S::Fatal).is_err());
+        assert!(check(Call::SetReal, S::StepFailed).is_err());
+        assert!(check(Call::GetFMUstate, S::StepFailed).is_ok());
+        assert!(check(Call::GetRealStatus, S::StepFailed).is_ok());
+        assert!(check(Call::CancelStep, S::StepComplete).is_err());
+        for s in MachineState::ALL {
+            assert!(check(Call::GetVersion, s).is_ok());
+            assert_eq!(MachineState::from_byte(s.to_byte()), Some(s));
+        }
+        assert_eq!(MachineState::from_byte(10), None);
+    }
+}
