@@ -1,0 +1,359 @@
+//! Shared by the tests/fmi_*.rs tests: calls the FMU through its C ABI exactly as an
+//! importer does (the `extern "C"` functions of `trilayer_fmu::fmi2::exports`), with a
+//! recording logger that keeps every message together with the componentEnvironment
+//! it arrived with. The unsafe C calls are wrapped here once, each with its SAFETY
+//! argument, so that the tests read as plain Rust.
+#![allow(dead_code)]
+
+use std::ffi::{c_char, c_void, CStr, CString};
+use std::ptr::{null, null_mut};
+use std::sync::Mutex;
+
+use trilayer_fmu::fmi2::exports::*;
+use trilayer_fmu::fmi2::types::*;
+use trilayer_fmu::variables::by_name;
+
+pub use trilayer_fmu::fmi2::types::fmi2Status::{self, *};
+
+/// One logger call.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Record {
+    pub env: usize,
+    pub instance: String,
+    pub status: fmi2Status,
+    pub category: String,
+    pub format: String,
+    pub message: String,
+}
+
+/// The log of one instance; its address is the componentEnvironment.
+#[derive(Default)]
+pub struct Log {
+    pub records: Mutex<Vec<Record>>,
+}
+
+fn owned(p: *const c_char) -> String {
+    if p.is_null() {
+        return "<NULL>".into();
+    }
+    // SAFETY: the FMU passes NUL-terminated strings valid during the logger call.
+    unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
+}
+
+/// The recording logger. Stable Rust cannot define a C-variadic function, so this one
+/// takes the six arguments the FMU always passes (`env, name, status, category, "%s",
+/// text`) and is transmuted to the variadic `fmi2CallbackLogger` in [`callbacks`].
+extern "C" fn recording_logger(
+    env: fmi2ComponentEnvironment,
+    instance: fmi2String,
+    status: fmi2Status,
+    category: fmi2String,
+    format: fmi2String,
+    message: fmi2String,
+) {
+    let record = Record {
+        env: env as usize,
+        instance: owned(instance),
+        status,
+        category: owned(category),
+        format: owned(format),
+        message: owned(message),
+    };
+    if env.is_null() {
+        return;
+    }
+    // SAFETY: every test passes the address of a live `Log` as componentEnvironment.
+    let log = unsafe { &*(env as *const Log) };
+    if let Ok(mut records) = log.records.lock() {
+        records.push(record);
+    }
+}
+
+/// Callbacks whose logger records into `log` (passed as componentEnvironment).
+pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
+    type Fixed = extern "C" fn(
+        fmi2ComponentEnvironment,
+        fmi2String,
+        fmi2Status,
+        fmi2String,
+        fmi2String,
+        fmi2String,
+    );
+    // SAFETY: on x86-64 System V (and AArch64 Linux), a call through a variadic function
+    // pointer passes the fixed and the variadic integer/pointer arguments in the same
+    // registers as a call of a non-variadic function with those parameters (the only
+    // extra is %al = number of vector registers used, which a non-variadic callee
+    // ignores). The FMU calls the logger with exactly five fixed arguments and one
+    // `const char*` vararg (see src/fmi2/logger.rs), all pointers or a C int enum, so
+    // `recording_logger` receives them intact. Both are `extern "C"`, same size.
+    let logger = unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(recording_logger) };
+    fmi2CallbackFunctions {
+        logger: Some(logger),
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: log as *const Log as *mut c_void,
+    }
+}
+
+pub fn vr(name: &str) -> u32 {
+    match by_name(name) {
+        Some(v) => v.vr,
+        None => panic!("no variable {name}"),
+    }
+}
+
+pub fn guid() -> CString {
+    CString::new(trilayer_fmu::variables::guid()).expect("GUID has no NUL")
+}
+
+/// All Real outputs, in table order.
+pub fn output_vrs() -> Vec<u32> {
+    use trilayer_fmu::variables::{variables, Causality, VarType};
+    variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
+        .map(|v| v.vr)
+        .collect()
+}
+
+/// One instance, driven through the C ABI; freed on drop.
+pub struct Fmu {
+    pub c: fmi2Component,
+    pub log: Box<Log>,
+}
+
+// SAFETY: an FMI instance may be used from any thread as long as calls are not
+// concurrent; `Fmu` is moved between threads, never shared.
+unsafe impl Send for Fmu {}
+
+impl Fmu {
+    pub fn try_new(
+        name: &str,
+        fmu_type: fmi2Type,
+        guid: &CStr,
+        logging_on: bool,
+    ) -> (fmi2Component, Box<Log>) {
+        let log = Box::new(Log::default());
+        let cb = callbacks(&log);
+        let name = CString::new(name).expect("no NUL");
+        // SAFETY: all strings NUL-terminated and alive during the call; `cb` and the `Log`
+        // it points to outlive the instance (the Log is boxed and returned with it).
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                fmu_type,
+                guid.as_ptr(),
+                c"file:///tmp/resources".as_ptr(),
+                &cb,
+                fmi2False,
+                fmi2Boolean::from(logging_on),
+            )
+        };
+        // The caller's string is freed right away: the FMU must have copied it.
+        drop(name);
+        (c, log)
+    }
+
+    pub fn new(name: &str) -> Fmu {
+        let (c, log) = Fmu::try_new(name, fmi2CoSimulation, &guid(), false);
+        assert!(
+            !c.is_null(),
+            "fmi2Instantiate failed: {:?}",
+            log.records.lock().map(|r| r.clone())
+        );
+        Fmu { c, log }
+    }
+
+    pub fn records(&self) -> Vec<Record> {
+        self.log
+            .records
+            .lock()
+            .map(|r| r.clone())
+            .unwrap_or_default()
+    }
+
+    pub fn messages(&self) -> Vec<String> {
+        self.records().into_iter().map(|r| r.message).collect()
+    }
+
+    pub fn last_message(&self) -> String {
+        self.messages().pop().unwrap_or_default()
+    }
+
+    pub fn clear_log(&self) {
+        if let Ok(mut r) = self.log.records.lock() {
+            r.clear();
+        }
+    }
+
+    /// `fmi2SetupExperiment(tolerance?, start, stop?)`.
+    pub fn setup(&self, tol: Option<f64>, start: f64, stop: Option<f64>) -> fmi2Status {
+        // SAFETY: `self.c` is a live instance.
+        unsafe {
+            fmi2SetupExperiment(
+                self.c,
+                fmi2Boolean::from(tol.is_some()),
+                tol.unwrap_or(0.0),
+                start,
+                fmi2Boolean::from(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
+        }
+    }
+
+    pub fn enter_init(&self) -> fmi2Status {
+        // SAFETY: `self.c` is a live instance.
+        unsafe { fmi2EnterInitializationMode(self.c) }
+    }
+
+    pub fn exit_init(&self) -> fmi2Status {
+        // SAFETY: `self.c` is a live instance.
+        unsafe { fmi2ExitInitializationMode(self.c) }
+    }
+
+    /// setup(start 0, no stop) + enter + exit, asserting OK.
+    pub fn init(&self) {
+        assert_eq!(self.setup(None, 0.0, None), fmi2OK);
+        assert_eq!(self.enter_init(), fmi2OK);
+        assert_eq!(self.exit_init(), fmi2OK, "{:?}", self.messages());
+    }
+
+    pub fn do_step(&self, t: f64, h: f64) -> fmi2Status {
+        // SAFETY: `self.c` is a live instance.
+        unsafe { fmi2DoStep(self.c, t, h, fmi2True) }
+    }
+
+    pub fn terminate(&self) -> fmi2Status {
+        // SAFETY: `self.c` is a live instance.
+        unsafe { fmi2Terminate(self.c) }
+    }
+
+    pub fn reset(&self) -> fmi2Status {
+        // SAFETY: `self.c` is a live instance.
+        unsafe { fmi2Reset(self.c) }
+    }
+
+    pub fn get_real(&self, vrs: &[u32]) -> (fmi2Status, Vec<f64>) {
+        let mut out = vec![f64::NAN; vrs.len()];
+        // SAFETY: both arrays hold vrs.len() elements.
+        let s = unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+
+    pub fn real(&self, name: &str) -> f64 {
+        let (s, v) = self.get_real(&[vr(name)]);
+        assert_eq!(s, fmi2OK, "get {name}: {:?}", self.messages());
+        v[0]
+    }
+
+    pub fn set_real(&self, vrs: &[u32], values: &[f64]) -> fmi2Status {
+        assert_eq!(vrs.len(), values.len());
+        // SAFETY: both arrays hold vrs.len() elements.
+        unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    pub fn get_integer(&self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
+        let mut out = vec![-7; vrs.len()];
+        // SAFETY: both arrays hold vrs.len() elements.
+        let s = unsafe { fmi2GetInteger(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+
+    pub fn set_integer(&self, vrs: &[u32], values: &[i32]) -> fmi2Status {
+        // SAFETY: both arrays hold vrs.len() elements.
+        unsafe { fmi2SetInteger(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    pub fn get_boolean(&self, vrs: &[u32]) -> (fmi2Status, Vec<i32>) {
+        let mut out = vec![-7; vrs.len()];
+        // SAFETY: both arrays hold vrs.len() elements.
+        let s = unsafe { fmi2GetBoolean(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        (s, out)
+    }
+
+    pub fn set_boolean(&self, vrs: &[u32], values: &[i32]) -> fmi2Status {
+        // SAFETY: both arrays hold vrs.len() elements.
+        unsafe { fmi2SetBoolean(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
+    }
+
+    pub fn set_input_derivatives(&self, vrs: &[u32], orders: &[i32], values: &[f64]) -> fmi2Status {
+        // SAFETY: the three arrays hold vrs.len() elements.
+        unsafe {
+            fmi2SetRealInputDerivatives(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                orders.as_ptr(),
+                values.as_ptr(),
+            )
+        }
+    }
+
+    pub fn last_successful_time(&self) -> (fmi2Status, f64) {
+        let mut t = f64::NAN;
+        // SAFETY: `t` is writable.
+        let s = unsafe { fmi2GetRealStatus(self.c, fmi2LastSuccessfulTime, &mut t) };
+        (s, t)
+    }
+
+    pub fn get_state(&self) -> (fmi2Status, fmi2FMUstate) {
+        let mut st: fmi2FMUstate = null_mut();
+        // SAFETY: `st` is a writable NULL handle.
+        let s = unsafe { fmi2GetFMUstate(self.c, &mut st) };
+        (s, st)
+    }
+
+    pub fn set_state(&self, st: fmi2FMUstate) -> fmi2Status {
+        // SAFETY: `st` is NULL or a state from this library (the FMU checks).
+        unsafe { fmi2SetFMUstate(self.c, st) }
+    }
+
+    pub fn free_state(&self, st: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: `st` points to NULL or to a state from this library.
+        unsafe { fmi2FreeFMUstate(self.c, st) }
+    }
+
+    pub fn serialize(&self, st: fmi2FMUstate) -> (fmi2Status, Vec<u8>) {
+        let mut size = 0usize;
+        // SAFETY: `size` is writable.
+        let s = unsafe { fmi2SerializedFMUstateSize(self.c, st, &mut size) };
+        if s != fmi2OK {
+            return (s, Vec::new());
+        }
+        let mut bytes = vec![0u8; size];
+        // SAFETY: `bytes` holds `size` writable bytes.
+        let s =
+            unsafe { fmi2SerializeFMUstate(self.c, st, bytes.as_mut_ptr() as *mut fmi2Byte, size) };
+        (s, bytes)
+    }
+
+    /// DeSerialize into `*st` (NULL allocates).
+    pub fn deserialize(&self, bytes: &[u8], st: &mut fmi2FMUstate) -> fmi2Status {
+        let ptr = if bytes.is_empty() {
+            null()
+        } else {
+            bytes.as_ptr() as *const fmi2Byte
+        };
+        // SAFETY: `ptr` holds bytes.len() bytes (or is NULL with length 0).
+        unsafe { fmi2DeSerializeFMUstate(self.c, ptr, bytes.len(), st) }
+    }
+
+    pub fn outputs(&self) -> Vec<f64> {
+        let (s, v) = self.get_real(&output_vrs());
+        assert_eq!(s, fmi2OK, "{:?}", self.messages());
+        v
+    }
+}
+
+impl Drop for Fmu {
+    fn drop(&mut self) {
+        // SAFETY: `self.c` came from fmi2Instantiate and is freed once, here.
+        unsafe { fmi2FreeInstance(self.c) }
+    }
+}
+
+/// Bitwise view of floats, for bit-identical comparisons that also treat NaN == NaN.
+pub fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
