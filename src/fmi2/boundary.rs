@@ -312,3 +312,104 @@ pub unsafe fn free_fmu_state(s: &mut fmi2FMUstate) -> Result<(), Failure> {
     *s = std::ptr::null_mut();
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use std::ffi::{c_void, CStr};
+    use std::sync::Mutex;
+
+    use super::*;
+    use crate::fmi2::types::*;
+
+    type Records = Mutex<Vec<(fmi2Status, String)>>;
+
+    extern "C" fn record(
+        env: fmi2ComponentEnvironment,
+        _name: fmi2String,
+        status: fmi2Status,
+        _category: fmi2String,
+        _format: fmi2String,
+        message: fmi2String,
+    ) {
+        // SAFETY: the test passes a live `Records` as env and the FMU a C string.
+        let (log, text) = unsafe { (&*(env as *const Records), CStr::from_ptr(message)) };
+        if let Ok(mut r) = log.lock() {
+            r.push((status, text.to_string_lossy().into_owned()));
+        }
+    }
+
+    #[test]
+    fn a_panic_becomes_fatal_and_the_instance_is_refused_afterwards() {
+        let log: Records = Mutex::new(Vec::new());
+        type Fixed = extern "C" fn(
+            fmi2ComponentEnvironment,
+            fmi2String,
+            fmi2Status,
+            fmi2String,
+            fmi2String,
+            fmi2String,
+        );
+        // SAFETY: see tests/fmi_common/mod.rs: on the SysV x86-64 / AArch64 Linux ABIs a
+        // variadic call with pointer/int arguments reaches a non-variadic callee intact.
+        let logger = unsafe { std::mem::transmute::<Fixed, fmi2CallbackLogger>(record) };
+        let cb = fmi2CallbackFunctions {
+            logger: Some(logger),
+            allocateMemory: None,
+            freeMemory: None,
+            stepFinished: None,
+            componentEnvironment: &log as *const Records as *mut c_void,
+        };
+        let guid = crate::variables::guid();
+        let Ok(instance) = Instance::instantiate("p", fmi2CoSimulation, &guid, &cb, false) else {
+            panic!("instantiate");
+        };
+        let c = into_component(instance);
+        // SAFETY: `c` is live until free_component below.
+        unsafe {
+            assert_eq!(guarded(c, Call::GetReal, |_| panic!("boom")), fmi2Fatal);
+            assert_eq!(guarded(c, Call::DoStep, |_| Ok(fmi2OK)), fmi2Error);
+            assert_eq!(
+                guarded_unchecked(c, Call::CancelStep, |_| Ok(fmi2OK)),
+                fmi2Error
+            );
+            assert_eq!(guarded(c, Call::GetVersion, |_| Ok(fmi2OK)), fmi2OK);
+            free_component(c);
+        }
+        let r = log.lock().map(|r| r.clone()).unwrap_or_default();
+        assert_eq!(
+            r,
+            vec![
+                (
+                    fmi2Fatal,
+                    "fmi2GetReal: internal error (panic: boom); the instance is unusable, free it"
+                        .to_string()
+                ),
+                (
+                    fmi2Error,
+                    "fmi2DoStep: illegal call sequence (state fatal)".to_string()
+                ),
+                (
+                    fmi2Error,
+                    "fmi2CancelStep: illegal call sequence (state fatal)".to_string()
+                ),
+            ]
+        );
+    }
+
+    #[test]
+    fn slices_from_null_only_when_empty() {
+        // SAFETY: NULL pointers, which the helpers must handle without dereferencing.
+        unsafe {
+            assert_eq!(
+                slice::<u32>(std::ptr::null(), 0, "vr[]").map(<[u32]>::len),
+                Ok(0)
+            );
+            let e = slice::<u32>(std::ptr::null(), 3, "vr[]").unwrap_err();
+            assert_eq!(e.message, "argument vr[] is NULL but its length is 3");
+            assert!(slice_mut::<f64>(std::ptr::null_mut(), 0, "value[]").is_ok());
+            assert!(out_ref::<usize>(std::ptr::null_mut(), "size").is_err());
+            let huge = slice::<f64>(8 as *const f64, usize::MAX / 4, "value[]").unwrap_err();
+            assert!(huge.message.contains("invalid pointer or length"));
+        }
+    }
+}

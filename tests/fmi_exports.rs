@@ -1,0 +1,87 @@
+//! The built cdylib exports exactly the 34 functions of FMI 2.0 common + Co-Simulation,
+//! and each resolves with dlsym (what FMPy's `_loadFunctions` and the FMI Library do).
+//! `cargo test` links the tests against the rlib only, so the test first runs
+//! `cargo build --lib` (same profile, same target directory) to get the cdylib.
+
+use std::collections::BTreeSet;
+use std::ffi::CString;
+use std::path::PathBuf;
+
+use trilayer_fmu::fmi2::types::FMI2_CS_FUNCTION_NAMES;
+
+fn cdylib() -> PathBuf {
+    // target/<profile>/deps/<test binary> → target/<profile>/libtrilayer_fmu.so
+    let exe = std::env::current_exe().expect("test binary path");
+    let profile_dir = exe
+        .parent()
+        .and_then(|deps| deps.parent())
+        .expect("target/<profile>");
+    let target_dir = profile_dir.parent().expect("target dir");
+    let mut cargo = std::process::Command::new(env!("CARGO"));
+    cargo
+        .args(["build", "--quiet", "--lib", "--manifest-path"])
+        .arg(concat!(env!("CARGO_MANIFEST_DIR"), "/Cargo.toml"))
+        .arg("--target-dir")
+        .arg(target_dir);
+    if profile_dir.file_name().is_some_and(|n| n == "release") {
+        cargo.arg("--release");
+    }
+    let status = cargo.status().expect("run cargo build --lib");
+    assert!(status.success(), "cargo build --lib failed");
+    let so = profile_dir.join("libtrilayer_fmu.so");
+    assert!(so.exists(), "{} not built", so.display());
+    so
+}
+
+#[test]
+fn cdylib_exports_exactly_the_34_fmi2_functions() {
+    let out = std::process::Command::new("nm")
+        .args(["-D", "--defined-only", "--format=posix"])
+        .arg(cdylib())
+        .output()
+        .expect("run nm (binutils)");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8_lossy(&out.stdout);
+    // Functions (T) only: data symbols of the toolchain are not part of the interface.
+    let exported: BTreeSet<&str> = text
+        .lines()
+        .filter_map(|l| {
+            let mut f = l.split_whitespace();
+            let name = f.next()?;
+            let kind = f.next()?;
+            (kind == "T").then_some(name)
+        })
+        .collect();
+    let expected: BTreeSet<&str> = FMI2_CS_FUNCTION_NAMES.into_iter().collect();
+    assert_eq!(expected.len(), 34);
+    assert_eq!(exported, expected, "exported functions");
+}
+
+#[test]
+fn every_function_resolves_with_dlsym() {
+    let path = CString::new(cdylib().to_string_lossy().into_owned()).expect("path");
+    // SAFETY: dlopen of our own library; its initializers do nothing but Rust std setup.
+    let handle = unsafe { libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
+    assert!(!handle.is_null(), "dlopen failed");
+    for name in FMI2_CS_FUNCTION_NAMES {
+        let c = CString::new(name).expect("name");
+        // SAFETY: `handle` is a live dlopen handle; `c` is NUL-terminated.
+        let sym = unsafe { libc::dlsym(handle, c.as_ptr()) };
+        assert!(!sym.is_null(), "{name} does not resolve");
+    }
+    // fmi2GetVersion through the loaded library, as an importer calls it.
+    let c = CString::new("fmi2GetVersion").expect("name");
+    // SAFETY: resolved above; the symbol is `const char* fmi2GetVersion(void)`.
+    let version = unsafe {
+        let f: unsafe extern "C" fn() -> *const std::ffi::c_char =
+            std::mem::transmute(libc::dlsym(handle, c.as_ptr()));
+        std::ffi::CStr::from_ptr(f()).to_str().map(str::to_owned)
+    };
+    assert_eq!(version.as_deref(), Ok("2.0"));
+    // SAFETY: nothing from the library is used after this.
+    assert_eq!(unsafe { libc::dlclose(handle) }, 0);
+}
