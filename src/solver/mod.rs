@@ -13,6 +13,14 @@
 //!   and turned into bytes and back, so that a restored run continues bit for bit;
 //! - nothing is allocated per step: all workspace is allocated by `new`.
 
+pub mod dense;
+pub mod rodas4;
+pub mod state;
+
+pub use dense::DenseSystem;
+pub use rodas4::Rodas4;
+pub use state::IntegratorState;
+
 /// A first-order system `y' = f(t, y)` together with the linear algebra the
 /// Rosenbrock method needs. Every method is called with slices of length [`OdeSystem::dim`].
 pub trait OdeSystem {
@@ -64,6 +72,8 @@ pub enum SolverError {
     NonFinite { time: f64 },
     /// `t_end` lies before the current time, or is not finite.
     InvalidTarget { time: f64, t_end: f64 },
+    /// The system's dimension differs from the integrator's.
+    DimensionMismatch { expected: usize, got: usize },
 }
 
 impl std::fmt::Display for SolverError {
@@ -84,6 +94,9 @@ impl std::fmt::Display for SolverError {
             Self::NonFinite { time } => write!(f, "non-finite state or derivative at t = {time} s"),
             Self::InvalidTarget { time, t_end } => {
                 write!(f, "cannot integrate from t = {time} s to t = {t_end} s")
+            }
+            Self::DimensionMismatch { expected, got } => {
+                write!(f, "system has {got} states, integrator {expected}")
             }
         }
     }

@@ -1,0 +1,268 @@
+//! Rodas4 against exact solutions and published reference values: the order of the
+//! method and of its error estimate, L-stability, stiff benchmarks (Robertson, Van der
+//! Pol), exact landing on stop times, and the restart after a discontinuity.
+
+use std::cell::Cell;
+use std::rc::Rc;
+
+use nalgebra::DMatrix;
+use trilayer_fmu::solver::{DenseSystem, OdeSystem, Rodas4, Tolerances};
+
+fn tol(rtol: f64, atol: f64, dim: usize) -> Tolerances {
+    Tolerances {
+        rtol,
+        atol: vec![atol; dim],
+    }
+}
+
+/// Prothero–Robinson: y' = λ(y − sin t) + cos t, exact solution y = sin t. Non-autonomous,
+/// so it also checks the ∂f/∂t terms (γ_i) of the method.
+fn prothero_robinson(lambda: f64) -> impl OdeSystem {
+    DenseSystem::with_time_derivative(
+        1,
+        move |t: f64, y: &[f64], f: &mut [f64]| f[0] = lambda * (y[0] - t.sin()) + t.cos(),
+        move |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = lambda,
+        move |t: f64, _y: &[f64], d: &mut [f64]| d[0] = -lambda * t.cos() - t.sin(),
+    )
+}
+
+fn fixed_step_error(lambda: f64, steps: usize) -> f64 {
+    let mut sys = prothero_robinson(lambda);
+    let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
+    s.reset(0.0, &[0.0]);
+    let h = 1.0 / steps as f64;
+    for _ in 0..steps {
+        s.step_fixed(&mut sys, h).unwrap();
+    }
+    (s.y()[0] - s.t().sin()).abs()
+}
+
+#[test]
+fn global_error_is_fourth_order_at_fixed_steps() {
+    // error(h) / error(h/2) → 2⁴ = 16 for a 4th-order method.
+    let e: Vec<f64> = [10, 20, 40, 80]
+        .iter()
+        .map(|&m| fixed_step_error(-1.0, m))
+        .collect();
+    for w in e.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(
+            (3.8..4.3).contains(&order),
+            "observed order {order}, errors {e:?}"
+        );
+    }
+}
+
+#[test]
+fn error_estimate_is_the_local_error_of_the_third_order_solution() {
+    // One step from t = 0: the estimate k_6 is O(h⁴), so halving h divides it by ~16.
+    let est = |h: f64| {
+        let mut sys = prothero_robinson(-1.0);
+        let mut s = Rodas4::new(1, tol(1.0, 0.0, 1));
+        s.reset(0.5, &[0.5f64.sin()]);
+        // rtol 1, atol 0: the norm is |k_6| / max(|y|, |y_new|) — purely relative.
+        s.step_fixed(&mut sys, h).unwrap()
+    };
+    let (a, b, c) = (est(0.05), est(0.025), est(0.0125));
+    for (x, y) in [(a, b), (b, c)] {
+        let order = (x / y).log2();
+        assert!(
+            (3.6..4.4).contains(&order),
+            "estimate order {order}: {a} {b} {c}"
+        );
+    }
+}
+
+#[test]
+fn stiff_limit_is_damped_l_stability() {
+    // y' = λ y with λh = −1e8: an L-stable method's R(z) → 0 as z → −∞.
+    let mut sys = DenseSystem::new(
+        1,
+        |_t: f64, y: &[f64], f: &mut [f64]| f[0] = -1e8 * y[0],
+        |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = -1e8,
+    );
+    let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
+    s.reset(0.0, &[1.0]);
+    s.step_fixed(&mut sys, 1.0).unwrap();
+    assert!(s.y()[0].abs() < 1e-6, "R(-1e8) = {}", s.y()[0]);
+    // And the stiff Prothero–Robinson problem stays accurate at steps far above 1/|λ|.
+    let e = fixed_step_error(-1e6, 20);
+    assert!(e < 1e-9, "stiff Prothero–Robinson error {e}");
+}
+
+fn robertson() -> impl OdeSystem {
+    DenseSystem::new(
+        3,
+        |_t: f64, y: &[f64], f: &mut [f64]| {
+            let r1 = 0.04 * y[0];
+            let r2 = 1e4 * y[1] * y[2];
+            let r3 = 3e7 * y[1] * y[1];
+            f[0] = -r1 + r2;
+            f[1] = r1 - r2 - r3;
+            f[2] = r3;
+        },
+        |_t: f64, y: &[f64], j: &mut DMatrix<f64>| {
+            j[(0, 0)] = -0.04;
+            j[(0, 1)] = 1e4 * y[2];
+            j[(0, 2)] = 1e4 * y[1];
+            j[(1, 0)] = 0.04;
+            j[(1, 1)] = -1e4 * y[2] - 6e7 * y[1];
+            j[(1, 2)] = -1e4 * y[1];
+            j[(2, 1)] = 6e7 * y[1];
+        },
+    )
+}
+
+#[test]
+fn robertson_matches_the_reference_at_t_40() {
+    // Reference: Hairer & Wanner II, §IV.10 (RADAU at tight tolerance).
+    let reference = [
+        0.715_827_068_719_4,
+        9.185_534_764_557e-6,
+        0.284_163_745_745_8,
+    ];
+    let mut sys = robertson();
+    let mut s = Rodas4::new(
+        3,
+        Tolerances {
+            rtol: 1e-9,
+            atol: vec![1e-12, 1e-16, 1e-12],
+        },
+    );
+    s.reset(0.0, &[1.0, 0.0, 0.0]);
+    s.advance_to(&mut sys, 40.0, 100_000).unwrap();
+    assert_eq!(s.t(), 40.0);
+    for (k, (&y, &r)) in s.y().iter().zip(&reference).enumerate() {
+        let rel = (y - r).abs() / r;
+        assert!(rel < 1e-7, "y{k} = {y} vs {r}: rel {rel}");
+    }
+    // Rosenbrock stages with the exact Jacobian keep the linear invariant y1+y2+y3 = 1.
+    let sum: f64 = s.y().iter().sum();
+    assert!((sum - 1.0).abs() < 1e-13, "invariant drift {}", sum - 1.0);
+}
+
+fn van_der_pol(eps: f64) -> impl OdeSystem {
+    DenseSystem::new(
+        2,
+        move |_t: f64, y: &[f64], f: &mut [f64]| {
+            f[0] = y[1];
+            f[1] = ((1.0 - y[0] * y[0]) * y[1] - y[0]) / eps;
+        },
+        move |_t: f64, y: &[f64], j: &mut DMatrix<f64>| {
+            j[(0, 1)] = 1.0;
+            j[(1, 0)] = (-2.0 * y[0] * y[1] - 1.0) / eps;
+            j[(1, 1)] = (1.0 - y[0] * y[0]) / eps;
+        },
+    )
+}
+
+#[test]
+fn van_der_pol_stiff_matches_the_reference_at_t_2() {
+    // ε = 1e-6, y(0) = (2, 0); reference from the IVP test set (RADAU, tol 1e-18).
+    let reference = [1.706_167_732_170_483, -0.892_809_701_024_797_5];
+    let mut errs = Vec::new();
+    for rtol in [1e-5, 1e-7, 1e-9] {
+        let mut sys = van_der_pol(1e-6);
+        let mut s = Rodas4::new(2, tol(rtol, rtol, 2));
+        s.reset(0.0, &[2.0, 0.0]);
+        s.advance_to(&mut sys, 2.0, 100_000).unwrap();
+        let e = (0..2)
+            .map(|k| (s.y()[k] - reference[k]).abs())
+            .fold(0.0, f64::max);
+        errs.push(e);
+    }
+    // Tolerance proportionality: each factor 100 in rtol buys at least a factor 10.
+    assert!(errs[2] < 1e-6, "errors {errs:?}");
+    assert!(
+        errs[1] < errs[0] / 10.0 && errs[2] < errs[1] / 10.0,
+        "errors {errs:?}"
+    );
+}
+
+#[test]
+fn lands_exactly_on_every_stop_time_and_never_looks_beyond() {
+    let max_t = Rc::new(Cell::new(f64::NEG_INFINITY));
+    let seen = max_t.clone();
+    let mut sys = DenseSystem::new(
+        2,
+        move |t: f64, y: &[f64], f: &mut [f64]| {
+            seen.set(seen.get().max(t));
+            f[0] = y[1];
+            f[1] = ((1.0 - y[0] * y[0]) * y[1] - y[0]) / 1e-3;
+        },
+        |_t: f64, y: &[f64], j: &mut DMatrix<f64>| {
+            j[(0, 1)] = 1.0;
+            j[(1, 0)] = (-2.0 * y[0] * y[1] - 1.0) / 1e-3;
+            j[(1, 1)] = (1.0 - y[0] * y[0]) / 1e-3;
+        },
+    );
+    let mut s = Rodas4::new(2, tol(1e-6, 1e-6, 2));
+    s.reset(0.0, &[2.0, 0.0]);
+    let mut t_end = 0.0;
+    for k in 1..=300 {
+        // Communication points with rounding in their last bits, as importers make them.
+        t_end += 0.01;
+        s.advance_to(&mut sys, t_end, 100_000).unwrap();
+        assert_eq!(s.t().to_bits(), t_end.to_bits(), "step {k}");
+        assert!(
+            max_t.get() <= t_end,
+            "f evaluated at {} > {t_end}",
+            max_t.get()
+        );
+    }
+    // An advance to the current time is a no-op.
+    let before = s.stats();
+    s.advance_to(&mut sys, t_end, 10).unwrap();
+    assert_eq!(s.stats(), before);
+}
+
+#[test]
+fn step_size_is_carried_across_calls() {
+    // A smooth problem stepped in 1000 communication steps needs about one solver step
+    // per call, and one long call needs far fewer steps in all.
+    let run = |calls: usize| {
+        let mut sys = prothero_robinson(-1.0);
+        let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
+        s.reset(0.0, &[0.0]);
+        for k in 1..=calls {
+            s.advance_to(&mut sys, k as f64 / calls as f64, 100_000)
+                .unwrap();
+        }
+        (s.stats(), (s.y()[0] - 1f64.sin()).abs())
+    };
+    let (many, e_many) = run(1000);
+    let (one, e_one) = run(1);
+    assert!(many.steps <= 1003, "{many:?}");
+    assert!(many.rejected <= 3, "{many:?}");
+    assert!(one.steps < 40, "{one:?}");
+    assert!(e_many < 1e-6 && e_one < 1e-5, "{e_many} {e_one}");
+}
+
+#[test]
+fn restart_after_an_input_jump_is_cheap_and_accurate() {
+    // y' = −100 (y − u) with u jumping from 0 to 1 at t = 1: exact y = 1 − e^{−100(t−1)}.
+    let u = Rc::new(Cell::new(0.0));
+    let uu = u.clone();
+    let mut sys = DenseSystem::new(
+        1,
+        move |_t: f64, y: &[f64], f: &mut [f64]| f[0] = -100.0 * (y[0] - uu.get()),
+        |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = -100.0,
+    );
+    let mut s = Rodas4::new(1, tol(1e-8, 1e-10, 1));
+    s.reset(0.0, &[0.0]);
+    s.advance_to(&mut sys, 1.0, 100_000).unwrap();
+    let h_before = s.step_size();
+    u.set(1.0);
+    s.notify_discontinuity();
+    let before = s.stats();
+    s.advance_to(&mut sys, 1.1, 100_000).unwrap();
+    let after = s.stats();
+    let exact = 1.0 - (-100.0f64 * 0.1).exp();
+    assert!((s.y()[0] - exact).abs() < 1e-7, "{} vs {exact}", s.y()[0]);
+    assert!(
+        after.rejected - before.rejected <= 2,
+        "{before:?} {after:?}"
+    );
+    // The restart estimated a small first step instead of keeping the long one.
+    assert!(h_before > 0.05, "h before the jump {h_before}");
+}
