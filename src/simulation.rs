@@ -1,8 +1,5 @@
-//! One co-simulation instance's numerics: the model, the integrator and the inputs.
-//!
-//! MOCK: this file is a temporary stand-in with the final public API (a lumped RC cell
-//! integrated exactly) so that `fmi2/` and `build/` can be developed before `model/` and
-//! `solver/` land. It is replaced by the real glue of Actuator + Rodas4.
+//! One co-simulation instance's numerics: the model ([`Actuator`]), the integrator
+//! ([`Rodas4`]) and the inputs.
 //!
 //! API contract (final):
 //! - `Simulation::new(params, rtol, start_time)` validates the parameters;
@@ -10,12 +7,21 @@
 //!   ramps it during the next `do_step` only; after `do_step` the input holds its value at
 //!   the end of the step and the slope is back to 0;
 //! - `do_step(h)` advances exactly to `time() + h`; on failure the instance keeps its last
-//!   accepted state and the error carries `last_successful_time`;
+//!   accepted state (which may lie inside the step) and the error carries
+//!   `last_successful_time`;
 //! - `serialize` writes the complete state (parameters, inputs, integrator) as bytes,
 //!   `deserialize` rebuilds an identical instance: a restored run continues bit for bit.
+//!
+//! A changed input value is a discontinuity of the right-hand side: the integrator is told
+//! (`notify_discontinuity`), so its controller restarts instead of stumbling over the jump.
+//!
+//! Serialized format, version 1 (little-endian, 8-byte words unless noted):
+//! `b"TRLYSIM1" | version u64 | params (see `write_params`) | rtol f64 | inputs[3] f64 |
+//! slopes[3] f64 | clamp flags u64 (warned: bits 0–3, pending: bits 4–7) | max_steps u64 |
+//! integrator state (src/solver/state.rs)`, nothing after it.
 
-use crate::model::{Constants, Outputs, Params};
-use crate::solver::Stats;
+use crate::model::{Actuator, ClampEvents, Constants, Input, Outputs, Params};
+use crate::solver::{IntegratorState, OdeSystem, Rodas4, Stats};
 use crate::variables::InputVar;
 
 /// Why a call on a [`Simulation`] failed.
@@ -58,147 +64,418 @@ impl std::fmt::Display for SimError {
 
 impl std::error::Error for SimError {}
 
+/// Magic bytes at the start of a serialized [`Simulation`].
+pub const MAGIC: &[u8; 8] = b"TRLYSIM1";
+/// Version of the serialized format.
+pub const FORMAT_VERSION: u64 = 1;
+/// Default bound on solver step attempts per `do_step`.
+pub const DEFAULT_MAX_STEPS: u64 = 100_000;
+
+/// The laws in ClampEvents order, with their warning texts.
+const LAW_WARNINGS: [&str; 4] = [
+    "law sigma_top evaluated beyond its characterized range (|u| above 1.5 V): held at the range end",
+    "law sigma_bot evaluated beyond its characterized range (|u| above 1.5 V): held at the range end",
+    "law C_V evaluated beyond its characterized range (potential window above 3.3 V): held at the range end",
+    "law E_P evaluated beyond its characterized range (|u| above 1.5 V): held at the range end",
+];
+
+fn event_bits(e: ClampEvents) -> u64 {
+    e.sigma_top as u64 | (e.sigma_bot as u64) << 1 | (e.c_v as u64) << 2 | (e.e_p as u64) << 3
+}
+
 #[derive(Clone, Debug)]
 pub struct Simulation {
-    params: Params,
+    actuator: Actuator,
+    solver: Rodas4,
     rtol: f64,
-    t: f64,
-    q: f64,
     inputs: [f64; 3],
     slopes: [f64; 3],
     outputs: Outputs,
-    constants: Constants,
-    stats: Stats,
+    /// Laws already warned about in this run (bits of `event_bits`).
+    warned: u64,
+    /// Laws clamped since the last `take_warnings`.
+    pending: u64,
     max_steps: u64,
 }
 
-const R: f64 = 100.0;
-const C: f64 = 1e-3;
-
 impl Simulation {
+    /// A simulation at rest (MODEL.md §5 initial state) at `start_time`, integrating with
+    /// relative tolerance `rtol` (per-component absolute tolerances from the model).
     pub fn new(params: Params, rtol: f64, start_time: f64) -> Result<Self, SimError> {
-        if !(params.l > 0.0 && params.l.is_finite()) {
-            return Err(SimError::Param {
-                parameter: "L",
-                message: "must be positive and finite".into(),
-            });
+        if !(rtol > 0.0 && rtol.is_finite()) {
+            return Err(SimError::Argument(format!(
+                "tolerance {rtol} must be positive and finite"
+            )));
         }
-        if params.n == 0 {
-            return Err(SimError::Param {
-                parameter: "n",
-                message: "must be at least 1".into(),
-            });
+        if !start_time.is_finite() {
+            return Err(SimError::Argument(format!(
+                "start time {start_time} must be finite"
+            )));
         }
+        let actuator = Actuator::new(params).map_err(|e| SimError::Param {
+            parameter: e.parameter,
+            message: e.message,
+        })?;
+        let dim = actuator.dim();
+        let mut solver = Rodas4::new(dim, actuator.tolerances(rtol));
+        let mut y0 = vec![0.0; dim];
+        actuator.initial_state(&mut y0);
+        solver.reset(start_time, &y0);
         let mut s = Self {
-            params,
+            actuator,
+            solver,
             rtol,
-            t: start_time,
-            q: 0.0,
             inputs: [0.0; 3],
             slopes: [0.0; 3],
             outputs: Outputs::default(),
-            constants: Constants {
-                f: [10.0, 60.0, 170.0],
-                ..Default::default()
-            },
-            stats: Stats::default(),
-            max_steps: 100_000,
+            warned: 0,
+            pending: 0,
+            max_steps: DEFAULT_MAX_STEPS,
         };
+        s.hold_inputs();
         s.refresh();
         Ok(s)
     }
+
     pub fn params(&self) -> &Params {
-        &self.params
+        self.actuator.params()
     }
     pub fn rtol(&self) -> f64 {
         self.rtol
     }
     pub fn time(&self) -> f64 {
-        self.t
+        self.solver.t()
     }
     pub fn constants(&self) -> &Constants {
-        &self.constants
+        self.actuator.constants()
     }
     pub fn outputs(&self) -> &Outputs {
         &self.outputs
     }
+    /// The state vector (layout in src/model/system.rs).
+    pub fn state_vector(&self) -> &[f64] {
+        self.solver.y()
+    }
     pub fn input(&self, which: InputVar) -> f64 {
         self.inputs[which.index()]
     }
+
+    /// Hold `value` from now on. A different value is a jump: the integrator restarts its
+    /// step-size controller. A non-finite value is stored and refused by the next `do_step`.
     pub fn set_input(&mut self, which: InputVar, value: f64) {
-        self.inputs[which.index()] = value;
+        let k = which.index();
+        if value.to_bits() == self.inputs[k].to_bits() {
+            return;
+        }
+        self.inputs[k] = value;
+        self.solver.notify_discontinuity();
+        self.hold_inputs();
         self.refresh();
     }
+
+    /// Ramp the input with `slope` (per second) during the next `do_step` only.
     pub fn set_input_derivative(&mut self, which: InputVar, slope: f64) {
         self.slopes[which.index()] = slope;
     }
+
+    /// Bound on solver step attempts (accepted or rejected) per `do_step`.
     pub fn set_max_steps(&mut self, max_steps: u64) {
         self.max_steps = max_steps;
     }
+
+    /// Cumulative solver work.
     pub fn stats(&self) -> Stats {
-        self.stats
+        self.solver.stats()
     }
+
+    /// Messages for laws driven beyond their characterized range since the last call,
+    /// each law at most once per run.
     pub fn take_warnings(&mut self) -> Vec<String> {
-        Vec::new()
+        self.collect_events();
+        let new = self.pending & !self.warned;
+        self.warned |= self.pending;
+        self.pending = 0;
+        (0..4)
+            .filter(|b| new & (1 << b) != 0)
+            .map(|b| LAW_WARNINGS[b].to_string())
+            .collect()
     }
+
+    /// Advance exactly to `time() + h`, the inputs ramped with the slopes set since the
+    /// last step.
     pub fn do_step(&mut self, h: f64) -> Result<(), SimError> {
         if !(h > 0.0 && h.is_finite()) {
             return Err(SimError::Argument(format!(
                 "step size h = {h} must be positive and finite"
             )));
         }
-        let u = self.inputs[0] + 0.5 * self.slopes[0] * h;
-        let q_inf = C * u;
-        let q1 = q_inf + (self.q - q_inf) * (-h / (R * C)).exp();
-        self.outputs.w_in += u * (q1 - self.q);
-        self.q = q1;
-        self.t += h;
-        for k in 0..3 {
-            self.inputs[k] += self.slopes[k] * h;
-            self.slopes[k] = 0.0;
-        }
-        self.stats.steps += 1;
-        self.refresh();
-        Ok(())
-    }
-    fn refresh(&mut self) {
-        let u = self.inputs[0];
-        self.outputs.q = self.q;
-        self.outputs.i = (u - self.q / C) / R;
-        self.outputs.e_el = 0.5 * self.q * self.q / C;
-        self.outputs.v = [u; 11];
-    }
-    pub fn serialize(&self, out: &mut Vec<u8>) {
-        for x in [
-            self.t,
-            self.q,
-            self.inputs[0],
-            self.inputs[1],
-            self.inputs[2],
-            self.outputs.w_in,
-            self.rtol,
-        ] {
-            out.extend_from_slice(&x.to_le_bytes());
-        }
-        out.extend_from_slice(&(self.params.n as u64).to_le_bytes());
-    }
-    pub fn deserialize(bytes: &[u8]) -> Result<Self, SimError> {
-        if bytes.len() != 64 {
-            return Err(SimError::State(format!(
-                "expected 64 bytes, got {}",
-                bytes.len()
+        if let Some(k) = (0..3).find(|&k| !(self.inputs[k].is_finite() && self.slopes[k].is_finite())) {
+            return Err(SimError::Argument(format!(
+                "input {:?} = {} (slope {}) is not finite",
+                InputVar::ALL[k],
+                self.inputs[k],
+                self.slopes[k]
             )));
         }
-        let f = |k: usize| f64::from_le_bytes(bytes[8 * k..8 * k + 8].try_into().unwrap());
-        let params = Params {
-            n: u64::from_le_bytes(bytes[56..64].try_into().unwrap()) as usize,
-            ..Params::default()
-        };
-        let mut s = Self::new(params, f(6), f(0))?;
-        s.q = f(1);
-        s.inputs = [f(2), f(3), f(4)];
-        s.outputs.w_in = f(5);
+        let t0 = self.solver.t();
+        let t_end = t0 + h;
+        if t_end <= t0 {
+            return Err(SimError::Argument(format!(
+                "step size h = {h} does not advance time {t0}"
+            )));
+        }
+        self.actuator.set_input(Input {
+            t0,
+            u: self.inputs[0],
+            du: self.slopes[0],
+            f_tip: [self.inputs[1], self.inputs[2]],
+            df_tip: [self.slopes[1], self.slopes[2]],
+        });
+        let result = self
+            .solver
+            .advance_to(&mut self.actuator, t_end, self.max_steps);
+        // The inputs now hold their values at the time reached (t_end, or the last
+        // accepted time on failure); the ramp is over either way.
+        let reached = self.solver.t();
+        for k in 0..3 {
+            if self.slopes[k] != 0.0 {
+                self.inputs[k] += self.slopes[k] * (reached - t0);
+            }
+            self.slopes[k] = 0.0;
+        }
+        self.hold_inputs();
+        self.refresh();
+        result.map_err(|e| SimError::Solver {
+            message: e.to_string(),
+            last_successful_time: reached,
+        })
+    }
+
+    /// The model's input: the held values, starting now.
+    fn hold_inputs(&mut self) {
+        self.actuator.set_input(Input {
+            t0: self.solver.t(),
+            u: self.inputs[0],
+            du: 0.0,
+            f_tip: [self.inputs[1], self.inputs[2]],
+            df_tip: [0.0; 2],
+        });
+    }
+
+    fn collect_events(&mut self) {
+        self.pending |= event_bits(self.actuator.take_clamp_events());
+    }
+
+    /// Outputs at the current time and state.
+    fn refresh(&mut self) {
+        let t = self.solver.t();
+        self.actuator.outputs(t, self.solver.y(), &mut self.outputs);
+        self.collect_events();
+    }
+
+    /// Append the complete state in the format of the module doc.
+    pub fn serialize(&self, out: &mut Vec<u8>) {
+        out.extend_from_slice(MAGIC);
+        put_u64(out, FORMAT_VERSION);
+        write_params(self.actuator.params(), out);
+        put_f64(out, self.rtol);
+        for v in self.inputs.iter().chain(&self.slopes) {
+            put_f64(out, *v);
+        }
+        put_u64(out, self.warned | self.pending << 4);
+        put_u64(out, self.max_steps);
+        self.solver.state().write_bytes(out);
+    }
+
+    /// Rebuild an instance from `serialize`'s bytes; checks every part and refuses
+    /// truncated, corrupt or foreign input with [`SimError::State`].
+    pub fn deserialize(bytes: &[u8]) -> Result<Self, SimError> {
+        let bad = |m: String| SimError::State(m);
+        if bytes.len() < 16 || &bytes[..8] != MAGIC {
+            return Err(bad("not a TrilayerActuator state (magic bytes missing)".into()));
+        }
+        let mut r = Reader { bytes, pos: 8 };
+        let version = r.u64()?;
+        if version != FORMAT_VERSION {
+            return Err(bad(format!(
+                "format version {version}, this build reads {FORMAT_VERSION}"
+            )));
+        }
+        let params = read_params(&mut r)?;
+        let rtol = r.f64()?;
+        let mut inputs = [0.0; 3];
+        let mut slopes = [0.0; 3];
+        for v in inputs.iter_mut().chain(slopes.iter_mut()) {
+            *v = r.f64()?;
+        }
+        let flags = r.u64()?;
+        let max_steps = r.u64()?;
+        let (state, used) =
+            IntegratorState::read_bytes(&bytes[r.pos..]).map_err(SimError::State)?;
+        if r.pos + used != bytes.len() {
+            return Err(bad(format!(
+                "{} unexpected bytes after the integrator state",
+                bytes.len() - r.pos - used
+            )));
+        }
+        if flags >> 8 != 0 {
+            return Err(bad(format!("unknown clamp flags {flags:#x}")));
+        }
+        if inputs.iter().chain(&slopes).any(|v| !v.is_finite()) {
+            return Err(bad("inputs are not finite".into()));
+        }
+        // The state's dimension bounds n before the model allocates anything for it.
+        if params.n > state.y.len() {
+            return Err(bad(format!(
+                "n = {} does not match {} states",
+                params.n,
+                state.y.len()
+            )));
+        }
+        let mut s = Simulation::new(params, rtol, state.t).map_err(|e| {
+            SimError::State(format!("the stored parameters are invalid: {e}"))
+        })?;
+        if state.y.len() != s.actuator.dim() {
+            return Err(bad(format!(
+                "{} states stored, the model has {}",
+                state.y.len(),
+                s.actuator.dim()
+            )));
+        }
+        if state.tol.rtol != s.solver.tolerances().rtol {
+            return Err(bad("integrator tolerance differs from the stored rtol".into()));
+        }
+        s.solver.set_state(&state);
+        s.inputs = inputs;
+        s.slopes = slopes;
+        s.warned = flags & 0xf;
+        s.pending = flags >> 4 & 0xf;
+        s.max_steps = max_steps;
+        s.hold_inputs();
         s.refresh();
+        // Outputs evaluated on restore may raise events the original had already
+        // collected: the stored flags are the truth.
+        s.pending = flags >> 4 & 0xf;
         Ok(s)
+    }
+}
+
+fn put_u64(out: &mut Vec<u8>, v: u64) {
+    out.extend_from_slice(&v.to_le_bytes());
+}
+fn put_f64(out: &mut Vec<u8>, v: f64) {
+    out.extend_from_slice(&v.to_le_bytes());
+}
+
+/// Every field of [`Params`], in declaration order: n and massless as u64, the rest f64.
+fn write_params(p: &Params, out: &mut Vec<u8>) {
+    put_u64(out, p.n as u64);
+    for v in [
+        p.l,
+        p.b,
+        p.h_p,
+        p.h_s,
+        p.rho,
+        p.e_s,
+        p.alpha,
+        p.sigma_s,
+        p.sigma_i_top,
+        p.sigma_i_bot,
+        p.zeta,
+        p.kappa0,
+    ] {
+        put_f64(out, v);
+    }
+    put_u64(out, p.massless as u64);
+    for v in p
+        .c_sigma_top
+        .iter()
+        .chain(&p.c_sigma_bot)
+        .chain(&p.c_c_v)
+        .chain(&p.c_e_p)
+    {
+        put_f64(out, *v);
+    }
+    for v in [
+        p.u_fit_min,
+        p.u_fit_max,
+        p.window_fit_min,
+        p.window_fit_max,
+        p.rtol,
+    ] {
+        put_f64(out, v);
+    }
+}
+
+fn read_params(r: &mut Reader) -> Result<Params, SimError> {
+    let n = r.u64()?;
+    let n = usize::try_from(n).map_err(|_| SimError::State(format!("n = {n} is too large")))?;
+    let mut p = Params {
+        n,
+        ..Params::default()
+    };
+    for v in [
+        &mut p.l,
+        &mut p.b,
+        &mut p.h_p,
+        &mut p.h_s,
+        &mut p.rho,
+        &mut p.e_s,
+        &mut p.alpha,
+        &mut p.sigma_s,
+        &mut p.sigma_i_top,
+        &mut p.sigma_i_bot,
+        &mut p.zeta,
+        &mut p.kappa0,
+    ] {
+        *v = r.f64()?;
+    }
+    p.massless = match r.u64()? {
+        0 => false,
+        1 => true,
+        other => return Err(SimError::State(format!("massless flag {other} is not 0 or 1"))),
+    };
+    for v in p
+        .c_sigma_top
+        .iter_mut()
+        .chain(p.c_sigma_bot.iter_mut())
+        .chain(p.c_c_v.iter_mut())
+        .chain(p.c_e_p.iter_mut())
+    {
+        *v = r.f64()?;
+    }
+    for v in [
+        &mut p.u_fit_min,
+        &mut p.u_fit_max,
+        &mut p.window_fit_min,
+        &mut p.window_fit_max,
+        &mut p.rtol,
+    ] {
+        *v = r.f64()?;
+    }
+    Ok(p)
+}
+
+/// A bounds-checked little-endian reader.
+struct Reader<'a> {
+    bytes: &'a [u8],
+    pos: usize,
+}
+
+impl Reader<'_> {
+    fn word(&mut self) -> Result<[u8; 8], SimError> {
+        let w = self
+            .bytes
+            .get(self.pos..self.pos + 8)
+            .and_then(|s| <[u8; 8]>::try_from(s).ok())
+            .ok_or_else(|| SimError::State(format!("truncated at byte {}", self.pos)))?;
+        self.pos += 8;
+        Ok(w)
+    }
+    fn u64(&mut self) -> Result<u64, SimError> {
+        self.word().map(u64::from_le_bytes)
+    }
+    fn f64(&mut self) -> Result<f64, SimError> {
+        self.word().map(f64::from_le_bytes)
     }
 }

@@ -1,0 +1,167 @@
+//! Benchmark of the default experiment (issue 2, item 5): a ±1.1 V square wave at 0.1 Hz
+//! starting at +1.1 V, 20 s, rtol 1e-6, for n = 3, 5, 10, 20, 50.
+//!
+//! `cargo bench --bench simulation` prints, per n, two rows:
+//! - `comm 0.01`: an FMU importer's run, `do_step(0.01)` 2000 times, U set at each step;
+//! - `4 steps`: one `do_step` per half period (the run as one advance between the jumps).
+//!
+//! Columns: median wall time over repeated runs, real-time factor (20 s / wall time),
+//! accepted steps, rejected steps, RHS evaluations, Jacobian evaluations, LU
+//! factorizations. Counts are exact; times vary with the machine's load.
+//!
+//! `cargo bench --bench simulation -- work-precision` prints the work-precision table of
+//! Rodas4 on the default experiment (n = 5): error against an rtol = 1e-12 run, sampled
+//! every 0.1 s, relative to each output's range, versus work.
+
+use std::time::Instant;
+
+use trilayer_fmu::model::{Outputs, Params};
+use trilayer_fmu::simulation::Simulation;
+use trilayer_fmu::solver::Stats;
+use trilayer_fmu::variables::InputVar;
+
+const T_END: f64 = 20.0;
+const PERIOD: f64 = 10.0;
+
+/// ±1.1 V square wave, +1.1 V in the first half period.
+fn square(t: f64) -> f64 {
+    if (t / (0.5 * PERIOD)).floor() as i64 % 2 == 0 {
+        1.1
+    } else {
+        -1.1
+    }
+}
+
+#[derive(Clone, Copy)]
+enum Mode {
+    /// Communication step of the given size.
+    Comm(f64),
+    /// One do_step per half period.
+    HalfPeriods,
+}
+
+/// Run the experiment; `sample` is called after every communication step.
+fn run(n: usize, rtol: f64, mode: Mode, mut sample: impl FnMut(f64, &Outputs)) -> Stats {
+    let params = Params {
+        n,
+        ..Params::default()
+    };
+    let mut sim = Simulation::new(params, rtol, 0.0).expect("default parameters are valid");
+    match mode {
+        Mode::Comm(h) => {
+            let steps = (T_END / h).round() as usize;
+            for k in 0..steps {
+                let t = k as f64 * h;
+                sim.set_input(InputVar::U, square(t + 1e-9));
+                sim.do_step(h).expect("the default experiment runs");
+                sample(sim.time(), sim.outputs());
+            }
+        }
+        Mode::HalfPeriods => {
+            let halves = (T_END / (0.5 * PERIOD)).round() as usize;
+            for k in 0..halves {
+                let t = k as f64 * 0.5 * PERIOD;
+                sim.set_input(InputVar::U, square(t + 1e-9));
+                sim.do_step(0.5 * PERIOD).expect("the default experiment runs");
+                sample(sim.time(), sim.outputs());
+            }
+        }
+    }
+    sim.stats()
+}
+
+fn median_time(n: usize, mode: Mode) -> (f64, Stats) {
+    let mut times = Vec::new();
+    let mut stats = Stats::default();
+    let start = Instant::now();
+    while times.len() < 7 || (start.elapsed().as_secs_f64() < 1.0 && times.len() < 200) {
+        let t0 = Instant::now();
+        stats = run(n, 1e-6, mode, |_, _| {});
+        times.push(t0.elapsed().as_secs_f64());
+    }
+    times.sort_by(f64::total_cmp);
+    (times[times.len() / 2], stats)
+}
+
+fn table() {
+    println!("Default experiment: ±1.1 V square wave, 0.1 Hz, 20 s, rtol 1e-6 (median wall time)");
+    println!(
+        "| n | mode | wall ms | real-time factor | steps | rejected | RHS | Jacobians | LU |"
+    );
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for n in [3, 5, 10, 20, 50] {
+        for (name, mode) in [("comm 0.01", Mode::Comm(0.01)), ("4 steps", Mode::HalfPeriods)] {
+            let (t, s) = median_time(n, mode);
+            println!(
+                "| {n} | {name} | {:.3} | {:.0} | {} | {} | {} | {} | {} |",
+                t * 1e3,
+                T_END / t,
+                s.steps,
+                s.rejected,
+                s.rhs_evals,
+                s.jac_evals,
+                s.lu_decomps
+            );
+        }
+    }
+}
+
+/// The outputs compared in the work-precision table.
+fn picks(o: &Outputs) -> [f64; 12] {
+    [
+        o.i, o.theta_tip, o.x_tip, o.y_tip, o.q, o.w_in, o.w_joule, o.e_el, o.w_act, o.e_kin,
+        o.e_pot, o.w_damp,
+    ]
+}
+
+fn work_precision() {
+    let mode = Mode::Comm(0.1);
+    let mut reference = Vec::new();
+    run(5, 1e-12, mode, |_, o| reference.push(picks(o)));
+    let mut lo = [f64::INFINITY; 12];
+    let mut hi = [f64::NEG_INFINITY; 12];
+    for r in &reference {
+        for k in 0..12 {
+            lo[k] = lo[k].min(r[k]);
+            hi[k] = hi[k].max(r[k]);
+        }
+    }
+    println!("Rodas4 work-precision, n = 5, default experiment sampled every 0.1 s;");
+    println!("error = max over samples and outputs of |x − x_ref| / range(x_ref), ref rtol 1e-12");
+    println!("| rtol | error | error(i) | error(θ_tip) | steps | rejected | RHS | LU | wall ms |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    for e in 4..=10 {
+        let rtol = 10f64.powi(-e);
+        let mut err = [0.0f64; 12];
+        let mut idx = 0;
+        let t0 = Instant::now();
+        let s = run(5, rtol, mode, |_, o| {
+            let p = picks(o);
+            for k in 0..12 {
+                err[k] = err[k].max((p[k] - reference[idx][k]).abs() / (hi[k] - lo[k]));
+            }
+            idx += 1;
+        });
+        let wall = t0.elapsed().as_secs_f64();
+        let max = err.iter().copied().fold(0.0, f64::max);
+        println!(
+            "| 1e-{e} | {max:.1e} | {:.1e} | {:.1e} | {} | {} | {} | {} | {:.2} |",
+            err[0],
+            err[1],
+            s.steps,
+            s.rejected,
+            s.rhs_evals,
+            s.lu_decomps,
+            wall * 1e3
+        );
+    }
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "work-precision") {
+        work_precision();
+    } else {
+        table();
+    }
+}
