@@ -7,10 +7,28 @@
 //! - `Actuator: OdeSystem` (src/solver), the state layout documented in system.rs;
 //! - `Actuator::set_input(Input)`, `initial_state(&mut [f64])`, `tolerances(rtol)`,
 //!   `outputs(t, y, &mut Outputs)`, `constants() -> &Constants`,
-//!   `take_clamp_events() -> ClampEvents` (laws driven beyond their characterized range).
+//!   `take_clamp_events() -> ClampEvents` (laws driven beyond their characterized range),
+//!   `dense_jacobian(t, y, &mut DMatrix)`.
+//!
+//! Files: laws.rs (Table 3 laws), electrical.rs (transmission line, §3), mechanics.rs and
+//! mechanics_jacobian.rs (the chain, §5), system.rs (the ODE, outputs, energies),
+//! system_jacobian.rs (analytic Jacobian, structured W solve), linalg.rs (small kernels).
 
+// Numerical kernels index several arrays with one loop variable: index loops read like
+// the equations. `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also catches NaN.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
+pub mod electrical;
+pub mod laws;
+pub mod linalg;
+pub mod mechanics;
+mod mechanics_jacobian;
 pub mod outputs;
 pub mod params;
+pub mod system;
+mod system_jacobian;
 
+pub use laws::{ClampEvents, Laws};
 pub use outputs::{Constants, Outputs, STATIONS};
-pub use params::Params;
+pub use params::{ParamError, Params, N_MAX};
+pub use system::{Actuator, Input, ENERGIES};

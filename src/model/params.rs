@@ -83,3 +83,142 @@ impl Default for Params {
         }
     }
 }
+
+/// A parameter broke a rule of MODEL.md §1–§5. `parameter` is its FMI name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ParamError {
+    pub parameter: &'static str,
+    pub message: String,
+}
+
+impl ParamError {
+    pub fn new(parameter: &'static str, message: String) -> ParamError {
+        ParamError { parameter, message }
+    }
+}
+
+impl std::fmt::Display for ParamError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "parameter {}: {}", self.parameter, self.message)
+    }
+}
+
+impl std::error::Error for ParamError {}
+
+/// Largest supported number of spring-damper elements. The Jacobian and the iteration
+/// matrix cost O(n³) per step; MODEL.md asks for "at least 100".
+pub const N_MAX: usize = 100;
+
+impl Params {
+    /// Checks every scalar rule (MODEL.md §1–§5). The laws themselves (positivity,
+    /// monotonic Q(u)) are checked by `Laws::new`.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        if self.n == 0 || self.n > N_MAX {
+            return Err(ParamError::new(
+                "n",
+                format!("must be in 1..={N_MAX}, got {}", self.n),
+            ));
+        }
+        let positive: [(&'static str, f64); 10] = [
+            ("L", self.l),
+            ("b", self.b),
+            ("h_P", self.h_p),
+            ("h_S", self.h_s),
+            ("rho", self.rho),
+            ("E_S", self.e_s),
+            ("sigma_S", self.sigma_s),
+            ("sigma_i_top", self.sigma_i_top),
+            ("sigma_i_bot", self.sigma_i_bot),
+            ("rtol", self.rtol),
+        ];
+        for (name, v) in positive {
+            if !(v > 0.0 && v.is_finite()) {
+                return Err(ParamError::new(
+                    name,
+                    format!("must be positive and finite, got {v}"),
+                ));
+            }
+        }
+        // α = 0 is allowed: it switches the actuation off (a passive beam).
+        if !(self.alpha >= 0.0 && self.alpha.is_finite()) {
+            return Err(ParamError::new(
+                "alpha",
+                format!("must be finite and >= 0, got {}", self.alpha),
+            ));
+        }
+        if self.rtol > 0.1 {
+            return Err(ParamError::new(
+                "rtol",
+                format!("must be in (0, 0.1], got {}", self.rtol),
+            ));
+        }
+        if !(self.zeta >= 0.0 && self.zeta.is_finite()) {
+            return Err(ParamError::new(
+                "zeta",
+                format!("must be finite and >= 0, got {}", self.zeta),
+            ));
+        }
+        if !self.kappa0.is_finite() {
+            return Err(ParamError::new(
+                "kappa0",
+                format!("must be finite, got {}", self.kappa0),
+            ));
+        }
+        if self.massless && self.zeta == 0.0 {
+            return Err(ParamError::new(
+                "zeta",
+                "zeta = 0 with massless = true leaves C θ̇ + K(θ − θ⁰) = M singular (no damping, no inertia): set zeta > 0 or massless = false".to_string(),
+            ));
+        }
+        let laws: [(&'static str, &[f64]); 4] = [
+            ("c_sigma_top", &self.c_sigma_top),
+            ("c_sigma_bot", &self.c_sigma_bot),
+            ("c_C_V", &self.c_c_v),
+            ("c_E_P", &self.c_e_p),
+        ];
+        for (name, c) in laws {
+            if let Some(k) = c.iter().position(|v| !v.is_finite()) {
+                return Err(ParamError::new(
+                    name,
+                    format!("coefficient {k} is not finite ({})", c[k]),
+                ));
+            }
+        }
+        let ends: [(&'static str, f64); 4] = [
+            ("u_fit_min", self.u_fit_min),
+            ("u_fit_max", self.u_fit_max),
+            ("window_fit_min", self.window_fit_min),
+            ("window_fit_max", self.window_fit_max),
+        ];
+        for (name, v) in ends {
+            if !v.is_finite() {
+                return Err(ParamError::new(name, format!("must be finite, got {v}")));
+            }
+        }
+        if !(self.u_fit_min < self.u_fit_max) {
+            return Err(ParamError::new(
+                "u_fit_max",
+                format!(
+                    "u_fit_min ({}) must be below u_fit_max ({})",
+                    self.u_fit_min, self.u_fit_max
+                ),
+            ));
+        }
+        if !(self.window_fit_min > 0.0) {
+            return Err(ParamError::new(
+                "window_fit_min",
+                format!("must be positive, got {}", self.window_fit_min),
+            ));
+        }
+        if !(self.window_fit_min < self.window_fit_max) {
+            return Err(ParamError::new(
+                "window_fit_max",
+                format!(
+                    "window_fit_min ({}) must be below window_fit_max ({})",
+                    self.window_fit_min, self.window_fit_max
+                ),
+            ));
+        }
+        Ok(())
+    }
+}

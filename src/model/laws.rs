@@ -1,0 +1,297 @@
+//! The fitted material laws of Table 3 / eq. 17 (MODEL.md §2): polynomials with clamped
+//! arguments, their derivatives with respect to the local cell voltage `u`, and the
+//! construction-time checks (positivity, monotonic charge law).
+
+use super::params::{ParamError, Params};
+
+/// A law was evaluated beyond its characterized range since the last
+/// `take_clamp_events` (|u| > 1.5 V for σ and E_P; window 2|u| > 3.3 V for C_V).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct ClampEvents {
+    pub sigma_top: bool,
+    pub sigma_bot: bool,
+    pub c_v: bool,
+    pub e_p: bool,
+}
+
+impl ClampEvents {
+    /// Union of two sets of events.
+    pub fn merge(&mut self, other: ClampEvents) {
+        self.sigma_top |= other.sigma_top;
+        self.sigma_bot |= other.sigma_bot;
+        self.c_v |= other.c_v;
+        self.e_p |= other.e_p;
+    }
+}
+
+/// A polynomial `c_0 + c_1 a + …` (ascending powers) whose argument is clamped to
+/// `[lo, hi]`: outside, the law is held at its end value (MODEL.md §2).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ClampedPoly {
+    coeffs: [f64; 7],
+    len: usize,
+    lo: f64,
+    hi: f64,
+}
+
+impl ClampedPoly {
+    pub fn new(c: &[f64], lo: f64, hi: f64) -> ClampedPoly {
+        let mut coeffs = [0.0; 7];
+        let len = c.len().min(7);
+        coeffs[..len].copy_from_slice(&c[..len]);
+        ClampedPoly {
+            coeffs,
+            len,
+            lo,
+            hi,
+        }
+    }
+
+    /// Polynomial value, first and second derivative at `a` (no clamping), by Horner.
+    #[inline]
+    pub fn raw(&self, a: f64) -> (f64, f64, f64) {
+        let mut p = 0.0;
+        let mut dp = 0.0;
+        let mut d2p = 0.0;
+        for k in (0..self.len).rev() {
+            d2p = d2p * a + 2.0 * dp;
+            dp = dp * a + p;
+            p = p * a + self.coeffs[k];
+        }
+        (p, dp, d2p)
+    }
+
+    /// Value and derivatives w.r.t. the argument, with the argument clamped: beyond the
+    /// range the law is constant, so both derivatives are 0 there.
+    #[inline]
+    pub fn eval(&self, a: f64) -> (f64, f64, f64) {
+        if a < self.lo {
+            (self.raw(self.lo).0, 0.0, 0.0)
+        } else if a > self.hi {
+            (self.raw(self.hi).0, 0.0, 0.0)
+        } else {
+            self.raw(a)
+        }
+    }
+
+    pub fn lo(&self) -> f64 {
+        self.lo
+    }
+
+    pub fn hi(&self) -> f64 {
+        self.hi
+    }
+
+    /// The polynomial `p(a) + a p'(a)` = d(a·p(a))/da, on the same range.
+    fn secant_slope(&self) -> ClampedPoly {
+        let mut c = [0.0; 7];
+        for (k, ck) in c.iter_mut().enumerate().take(self.len) {
+            *ck = (k as f64 + 1.0) * self.coeffs[k];
+        }
+        ClampedPoly::new(&c[..self.len], self.lo, self.hi)
+    }
+
+    /// Smallest value of the polynomial on `[lo, hi]`: dense sampling, then bisection on
+    /// every sign change of the derivative (each interior extremum located to rounding),
+    /// plus both ends. A polynomial of degree ≤ 6 has at most 5 extrema, so none is missed
+    /// unless two lie within one sample spacing (1/4000 of the range), where the sampled
+    /// minimum is then within rounding of the true one anyway.
+    pub fn min_on_range(&self) -> f64 {
+        const SAMPLES: usize = 4000;
+        let (lo, hi) = (self.lo, self.hi);
+        let mut min = self.raw(lo).0.min(self.raw(hi).0);
+        let step = (hi - lo) / SAMPLES as f64;
+        let mut a0 = lo;
+        let (mut p0, mut d0, _) = self.raw(a0);
+        for s in 1..=SAMPLES {
+            let a1 = if s == SAMPLES {
+                hi
+            } else {
+                lo + step * s as f64
+            };
+            let (p1, d1, _) = self.raw(a1);
+            min = min.min(p1).min(p0);
+            if d0 < 0.0 && d1 > 0.0 {
+                // A minimum inside (a0, a1): bisect on the sign of p'.
+                let (mut l, mut r) = (a0, a1);
+                for _ in 0..80 {
+                    let m = 0.5 * (l + r);
+                    if self.raw(m).1 < 0.0 {
+                        l = m;
+                    } else {
+                        r = m;
+                    }
+                }
+                min = min.min(self.raw(0.5 * (l + r)).0);
+            }
+            a0 = a1;
+            p0 = p1;
+            d0 = d1;
+        }
+        if self.coeffs[..self.len].iter().any(|c| !c.is_finite()) {
+            return f64::NAN;
+        }
+        let _ = a0;
+        min
+    }
+}
+
+/// Law values at one local voltage `u`; every derivative is with respect to `u`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LawValues {
+    pub sigma_top: f64,
+    pub dsigma_top: f64,
+    pub sigma_bot: f64,
+    pub dsigma_bot: f64,
+    pub c_v: f64,
+    pub dc_v: f64,
+    pub d2c_v: f64,
+    pub e_p: f64,
+    pub de_p: f64,
+    pub d2e_p: f64,
+}
+
+/// The four laws of MODEL.md §2.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Laws {
+    /// σ_top(a), a = u.
+    pub sigma_top: ClampedPoly,
+    /// σ_bot(a), a = −u.
+    pub sigma_bot: ClampedPoly,
+    /// C_V(a), a = 2|u| (the potential window).
+    pub c_v: ClampedPoly,
+    /// E_P(a), a = u.
+    pub e_p: ClampedPoly,
+}
+
+impl Laws {
+    /// Builds the laws and checks them (MODEL.md §2): each strictly positive over its
+    /// clamped range, and the charge law Q ∝ C_V(2|u|)·u strictly increasing.
+    pub fn new(p: &Params) -> Result<Laws, ParamError> {
+        let laws = Laws {
+            sigma_top: ClampedPoly::new(&p.c_sigma_top, p.u_fit_min, p.u_fit_max),
+            sigma_bot: ClampedPoly::new(&p.c_sigma_bot, p.u_fit_min, p.u_fit_max),
+            c_v: ClampedPoly::new(&p.c_c_v, p.window_fit_min, p.window_fit_max),
+            e_p: ClampedPoly::new(&p.c_e_p, p.u_fit_min, p.u_fit_max),
+        };
+        let checks: [(&'static str, &ClampedPoly, &str); 4] = [
+            ("c_sigma_top", &laws.sigma_top, "sigma_top(u)"),
+            ("c_sigma_bot", &laws.sigma_bot, "sigma_bot(-u)"),
+            ("c_C_V", &laws.c_v, "C_V(window)"),
+            ("c_E_P", &laws.e_p, "E_P(u)"),
+        ];
+        for (name, law, what) in checks {
+            let min = law.min_on_range();
+            if !(min > 0.0) {
+                return Err(ParamError::new(
+                    name,
+                    format!(
+                        "{what} must be strictly positive over its clamped range [{}, {}]; its minimum there is {min:e}",
+                        law.lo, law.hi
+                    ),
+                ));
+            }
+        }
+        // Q(u) = C_cell(u)·u with C_cell ∝ C_V(2|u|): in the window a = 2u,
+        // dQ/du ∝ C_V(a) + a C_V'(a). Below and above the clamped range Q is linear with
+        // positive slope C_V(end) (checked above), so this range decides.
+        let slope = laws.c_v.secant_slope().min_on_range();
+        if !(slope > 0.0) {
+            return Err(ParamError::new(
+                "c_C_V",
+                format!(
+                    "the charge law Q(u) = C_cell(u)·u must be strictly increasing: d(a·C_V(a))/da has minimum {slope:e} on [{}, {}]",
+                    laws.c_v.lo, laws.c_v.hi
+                ),
+            ));
+        }
+        Ok(laws)
+    }
+
+    /// All laws and their u-derivatives at the local voltage `u` (arguments clamped).
+    #[inline]
+    pub fn at(&self, u: f64) -> LawValues {
+        let (st, dst, _) = self.sigma_top.eval(u);
+        let (sb, dsb, _) = self.sigma_bot.eval(-u);
+        let s = if u < 0.0 { -1.0 } else { 1.0 };
+        let (cv, dcv, d2cv) = self.c_v.eval(2.0 * u.abs());
+        let (ep, dep, d2ep) = self.e_p.eval(u);
+        LawValues {
+            sigma_top: st,
+            dsigma_top: dst,
+            sigma_bot: sb,
+            dsigma_bot: -dsb,
+            c_v: cv,
+            // d/du C_V(2|u|) = 2 sign(u) C_V'; the second derivative is 4 C_V''.
+            dc_v: 2.0 * s * dcv,
+            d2c_v: 4.0 * d2cv,
+            e_p: ep,
+            de_p: dep,
+            d2e_p: d2ep,
+        }
+    }
+
+    /// Which laws are driven beyond their characterized range at `u` (a window below
+    /// `window_fit_min` is not an event: every run starts there).
+    #[inline]
+    pub fn events_at(&self, u: f64) -> ClampEvents {
+        let outside_u = u < self.sigma_top.lo || u > self.sigma_top.hi;
+        ClampEvents {
+            sigma_top: outside_u,
+            sigma_bot: -u < self.sigma_bot.lo || -u > self.sigma_bot.hi,
+            c_v: 2.0 * u.abs() > self.c_v.hi,
+            e_p: u < self.e_p.lo || u > self.e_p.hi,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn derivatives_match_finite_differences_inside_and_vanish_outside() {
+        let laws = Laws::new(&Params::default()).unwrap();
+        for &u in &[-1.2, -0.7, -0.3, 0.3, 0.55, 1.1, 1.4] {
+            let v = laws.at(u);
+            let e = 1e-6;
+            let (p, m) = (laws.at(u + e), laws.at(u - e));
+            let fd = |a: f64, b: f64| (a - b) / (2.0 * e);
+            assert!((v.dsigma_top - fd(p.sigma_top, m.sigma_top)).abs() < 1e-5 * v.sigma_top);
+            assert!((v.dsigma_bot - fd(p.sigma_bot, m.sigma_bot)).abs() < 1e-5 * v.sigma_bot);
+            assert!((v.dc_v - fd(p.c_v, m.c_v)).abs() < 1e-5 * v.c_v);
+            assert!((v.d2c_v - fd(p.dc_v, m.dc_v)).abs() < 1e-4 * v.c_v);
+            assert!((v.de_p - fd(p.e_p, m.e_p)).abs() < 1e-6 * v.e_p);
+            assert!((v.d2e_p - fd(p.de_p, m.de_p)).abs() < 1e-6 * v.e_p);
+        }
+        let out = laws.at(2.0);
+        assert_eq!(out.dsigma_top, 0.0);
+        assert_eq!(out.de_p, 0.0);
+        assert_eq!(out.dc_v, 0.0);
+        assert_eq!(out.e_p, laws.at(1.5).e_p);
+        // Below the 0.5 V window C_V is held at its 0.5 V value.
+        assert_eq!(laws.at(0.1).c_v, laws.c_v.raw(0.5).0);
+        assert_eq!(laws.at(0.1).dc_v, 0.0);
+    }
+
+    #[test]
+    fn clamp_events_only_beyond_the_characterized_range() {
+        let laws = Laws::new(&Params::default()).unwrap();
+        assert_eq!(laws.events_at(0.0), ClampEvents::default());
+        assert_eq!(laws.events_at(1.5), ClampEvents::default());
+        let e = laws.events_at(1.6);
+        assert!(e.sigma_top && e.sigma_bot && e.e_p && !e.c_v);
+        let e = laws.events_at(-1.7);
+        assert!(e.sigma_top && e.sigma_bot && e.e_p && e.c_v);
+    }
+
+    #[test]
+    fn min_on_range_finds_a_narrow_dip() {
+        // (a − 0.3)² + 1e-9 has its minimum between samples for almost any grid.
+        let p = ClampedPoly::new(&[0.09 + 1e-9, -0.6, 1.0], -1.0, 1.0);
+        let m = p.min_on_range();
+        assert!(m > 0.0 && m < 2e-9, "{m}");
+        let q = ClampedPoly::new(&[0.09 - 1e-9, -0.6, 1.0], -1.0, 1.0);
+        assert!(q.min_on_range() < 0.0);
+    }
+}

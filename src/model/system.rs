@@ -1,0 +1,465 @@
+//! The whole ODE of the actuator (MODEL.md §3–§6): state index map, right-hand side,
+//! outputs, energies and reported constants. The Jacobian and the structured linear
+//! algebra of the iteration matrix live in `system_jacobian.rs`.
+//!
+//! State layout y (dim = 3n + 7, or 2n + 7 when massless):
+//! `[Q_1..Q_n | θ_1..θ_n | θ̇_1..θ̇_n (absent if massless) | W_in, W_joule, E_el, W_act,
+//!   W_ext, W_damp, W_mod]`.
+
+use super::electrical::Line;
+use super::laws::{ClampEvents, Laws};
+use super::mechanics::Chain;
+use super::outputs::{Constants, Outputs, STATIONS};
+use super::params::{ParamError, Params};
+use crate::solver::{OdeSystem, Tolerances};
+
+/// Number of energy integrals carried as states.
+pub const ENERGIES: usize = 7;
+
+/// The inputs: value at time t is `u + du·(t − t0)`, `f_tip + df_tip·(t − t0)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Input {
+    pub t0: f64,
+    pub u: f64,
+    pub du: f64,
+    pub f_tip: [f64; 2],
+    pub df_tip: [f64; 2],
+}
+
+impl Input {
+    fn at(&self, t: f64) -> (f64, [f64; 2]) {
+        let dt = t - self.t0;
+        (
+            self.u + self.du * dt,
+            [
+                self.f_tip[0] + self.df_tip[0] * dt,
+                self.f_tip[1] + self.df_tip[1] * dt,
+            ],
+        )
+    }
+}
+
+/// The trilayer actuator as an [`OdeSystem`].
+#[derive(Clone, Debug)]
+pub struct Actuator {
+    pub(super) params: Params,
+    pub(super) laws: Laws,
+    pub(super) line: Line,
+    pub(super) chain: Chain,
+    pub(super) n: usize,
+    pub(super) massless: bool,
+    pub(super) dim: usize,
+    pub(super) constants: Constants,
+    pub(super) input: Input,
+    pub(super) events: ClampEvents,
+    /// EI(u) = ei_slope·E_P(u) + ei_const (eq. 5, linear in E_P).
+    pub(super) ei_slope: f64,
+    pub(super) ei_const: f64,
+    /// Segment length L/n.
+    pub(super) seg: f64,
+    /// M_i = moment_coef · E_P(u_i) · Q_i, moment_coef = α (h_S + h_P)/(2 L/n) (eq. 5).
+    pub(super) moment_coef: f64,
+    pub(super) beta: f64,
+    pub(super) theta0: f64,
+    // --- workspace of the last `evaluate` ---
+    pub(super) u_in: f64,
+    pub(super) f_tip: [f64; 2],
+    /// k_i, dk_i/dQ_i, d²k_i/dQ_i².
+    pub(super) k: Vec<f64>,
+    pub(super) dk: Vec<f64>,
+    pub(super) d2k: Vec<f64>,
+    /// c_i = β k_i.
+    pub(super) c: Vec<f64>,
+    /// M_i and dM_i/dQ_i.
+    pub(super) m_act: Vec<f64>,
+    pub(super) dm: Vec<f64>,
+    /// Joint torques τ_i (massive) or joint rates θ̇_i (massless).
+    pub(super) tau: Vec<f64>,
+    pub(super) rate: Vec<f64>,
+    /// θ̈ (massive).
+    pub(super) thdd: Vec<f64>,
+    /// J_tipᵀ F in θ.
+    pub(super) g_tip: Vec<f64>,
+    /// Whether the mass matrix factorized at the last `evaluate`.
+    pub(super) mass_ok: bool,
+    // --- Jacobian blocks and factorizations (see system_jacobian.rs) ---
+    pub(super) jqq: Vec<f64>,
+    pub(super) jmq: Vec<f64>,
+    pub(super) jmt: Vec<f64>,
+    pub(super) jmw: Vec<f64>,
+    pub(super) je: Vec<f64>,
+    pub(super) gjac: Vec<f64>,
+    pub(super) w1: Vec<f64>,
+    pub(super) piv1: Vec<usize>,
+    pub(super) w2: Vec<f64>,
+    pub(super) piv2: Vec<usize>,
+    pub(super) c_fact: f64,
+    pub(super) bmat: Vec<f64>,
+    pub(super) col: Vec<f64>,
+    pub(super) col2: Vec<f64>,
+    pub(super) x: Vec<f64>,
+}
+
+impl Actuator {
+    /// Validates the parameters (MODEL.md §1–§5) and precomputes the constants (§7).
+    pub fn new(params: Params) -> Result<Actuator, ParamError> {
+        params.validate()?;
+        let laws = Laws::new(&params)?;
+        let n = params.n;
+        let seg = params.l / n as f64;
+        let line = Line::new(&params, &laws);
+        let chain = Chain::new(&params);
+        let r = params.h_s / 2.0;
+        let ei_slope = (2.0 * params.b / 3.0)
+            * r
+            * r
+            * r
+            * ((1.0 + 2.0 * params.h_p / params.h_s).powi(3) - 1.0);
+        let ei_const = (2.0 * params.b / 3.0) * r * r * r * params.e_s;
+        let lv0 = laws.at(0.0);
+        let ei0 = ei_slope * lv0.e_p + ei_const;
+        let k0 = vec![ei0 / seg; n];
+        let omega = chain.natural_frequencies(&k0).ok_or_else(|| {
+            ParamError::new(
+                "n",
+                "the mass matrix at θ = 0 is not positive definite".to_string(),
+            )
+        })?;
+        let w1 = omega[0];
+        if !(w1 > 0.0 && w1.is_finite()) {
+            return Err(ParamError::new(
+                "L",
+                format!("the first natural frequency is not positive ({w1} rad/s)"),
+            ));
+        }
+        let mut f = [0.0; 3];
+        for (fk, w) in f.iter_mut().zip(omega.iter()) {
+            *fk = w / (2.0 * std::f64::consts::PI);
+        }
+        let beta = 2.0 * params.zeta / w1;
+        let cv0 = lv0.c_v;
+        let constants = Constants {
+            f,
+            // Table 1, eqs. 2–4, laws at u = 0.
+            tau_d: params.h_p * params.h_p * cv0 / params.sigma_i_top,
+            tau_s: (params.h_s / params.sigma_s) * cv0 * params.h_p / 2.0,
+            tau_l: params.l * params.l * cv0 / 2.0 * (1.0 / lv0.sigma_top + 1.0 / lv0.sigma_bot),
+            ei: ei0,
+            beta,
+        };
+        let massless = params.massless;
+        let dim = if massless { 2 * n } else { 3 * n } + ENERGIES;
+        let z = vec![0.0; n];
+        let nn = vec![0.0; n * n];
+        let nmech = if massless { n } else { 2 * n };
+        Ok(Actuator {
+            moment_coef: params.alpha * (params.h_s + params.h_p) / (2.0 * seg),
+            theta0: params.kappa0 * seg,
+            laws,
+            line,
+            chain,
+            n,
+            massless,
+            dim,
+            constants,
+            input: Input::default(),
+            events: ClampEvents::default(),
+            ei_slope,
+            ei_const,
+            seg,
+            beta,
+            u_in: 0.0,
+            f_tip: [0.0; 2],
+            k: z.clone(),
+            dk: z.clone(),
+            d2k: z.clone(),
+            c: z.clone(),
+            m_act: z.clone(),
+            dm: z.clone(),
+            tau: z.clone(),
+            rate: z.clone(),
+            thdd: z.clone(),
+            g_tip: z.clone(),
+            mass_ok: false,
+            jqq: nn.clone(),
+            jmq: nn.clone(),
+            jmt: nn.clone(),
+            jmw: nn.clone(),
+            je: vec![0.0; ENERGIES * (n + nmech)],
+            gjac: nn.clone(),
+            w1: nn.clone(),
+            piv1: vec![0; n],
+            w2: nn.clone(),
+            piv2: vec![0; n],
+            c_fact: f64::NAN,
+            bmat: nn,
+            col: z.clone(),
+            col2: z.clone(),
+            x: vec![0.0; n + nmech],
+            params,
+        })
+    }
+
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    pub fn constants(&self) -> &Constants {
+        &self.constants
+    }
+
+    pub fn set_input(&mut self, input: Input) {
+        self.input = input;
+    }
+
+    pub fn input(&self) -> Input {
+        self.input
+    }
+
+    /// The clamp events since the last call; then cleared.
+    pub fn take_clamp_events(&mut self) -> ClampEvents {
+        std::mem::take(&mut self.events)
+    }
+
+    /// Number of spring-damper elements.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Index of the first energy state (W_in); the others follow in the order of the layout.
+    pub fn energy_offset(&self) -> usize {
+        self.dim - ENERGIES
+    }
+
+    /// θ_i⁰ = κ₀ L/n.
+    pub fn theta0(&self) -> f64 {
+        self.theta0
+    }
+
+    /// Initial state (MODEL.md §5): Q = 0, θ = θ⁰, θ̇ = 0, energies 0.
+    pub fn initial_state(&self, y: &mut [f64]) {
+        y.iter_mut().for_each(|v| *v = 0.0);
+        y[self.n..2 * self.n]
+            .iter_mut()
+            .for_each(|v| *v = self.theta0);
+    }
+
+    /// Per-component absolute tolerances, each `rtol` times a physical scale, so the error
+    /// norm weighs every block alike:
+    /// - Q_i: C_cell(0)·1.5 V, the charge of a cell at the edge of the fitted range;
+    /// - θ_i: 0.01 rad (SOLVER-NOTES' `atol = rtol/100` on the angles);
+    /// - θ̇_i: 0.01 rad · ω₁, but never below 1e-10 rad/s: θ̈ carries ≈ 1e-11 rad/s² of
+    ///   rounding noise near equilibrium (inertia 1e-13 kg·m² against moments 1e-8 N·m), and
+    ///   a tighter atol stalls step control (SOLVER-NOTES);
+    /// - W_in, W_joule, E_el: n·C_cell(0)·(1.5 V)² (≈ 8e-4 J by default);
+    /// - W_act, W_ext, W_damp, W_mod: EI(0)/L·(1 rad)² (≈ 1.5e-9 J), the elastic energy scale
+    ///   of a beam bent by √2 rad.
+    pub fn tolerances(&self, rtol: f64) -> Tolerances {
+        let n = self.n;
+        let c_cell = self.line.cap * self.laws.at(0.0).c_v;
+        let q_scale = c_cell * 1.5;
+        let e_el = n as f64 * c_cell * 1.5 * 1.5;
+        let e_mech = self.constants.ei / self.params.l;
+        let w1 = 2.0 * std::f64::consts::PI * self.constants.f[0];
+        let mut atol = vec![rtol * q_scale; n];
+        atol.resize(2 * n, rtol * 0.01);
+        if !self.massless {
+            atol.resize(3 * n, (rtol * 0.01 * w1).max(1e-10));
+        }
+        let e = atol.len();
+        atol.resize(e + 3, rtol * e_el);
+        atol.resize(e + ENERGIES, rtol * e_mech);
+        Tolerances { rtol, atol }
+    }
+
+    /// Evaluates everything the right-hand side, the Jacobian and the outputs need at (t, y).
+    pub(super) fn evaluate(&mut self, t: f64, y: &[f64]) {
+        let n = self.n;
+        let (u_in, f_tip) = self.input.at(t);
+        self.u_in = u_in;
+        self.f_tip = f_tip;
+        let q = &y[..n];
+        self.line.eval(&self.laws, q, u_in);
+        for i in 0..n {
+            let u = self.line.u[i];
+            self.events.merge(self.laws.events_at(u));
+            let lv = &self.line.lv[i];
+            let du = self.line.du_dq[i];
+            // k_i = EI(u_i)/(L/n); EI is linear in E_P.
+            let ks = self.ei_slope / self.seg;
+            self.k[i] = (self.ei_slope * lv.e_p + self.ei_const) / self.seg;
+            self.dk[i] = ks * lv.de_p * du;
+            self.d2k[i] = ks * (lv.d2e_p * du * du + lv.de_p * self.line.d2u_dq2[i]);
+            self.c[i] = self.beta * self.k[i];
+            // Eq. 5, bottom-left term.
+            self.m_act[i] = self.moment_coef * lv.e_p * q[i];
+            self.dm[i] = self.moment_coef * (lv.de_p * du * q[i] + lv.e_p);
+        }
+        let theta = &y[n..2 * n];
+        if self.massless {
+            self.chain.configure(theta, None);
+            self.chain.tip_force_theta(f_tip, &mut self.g_tip);
+            // C θ̇ + K(θ − θ⁰) = M + J_tipᵀF, C diagonal.
+            for i in 0..n {
+                self.rate[i] = (self.m_act[i] - self.k[i] * (theta[i] - self.theta0)
+                    + self.g_tip[i])
+                    / self.c[i];
+            }
+            self.mass_ok = true;
+        } else {
+            let omega = &y[2 * n..3 * n];
+            self.chain.configure(theta, Some(omega));
+            self.chain.assemble();
+            self.chain.tip_force_theta(f_tip, &mut self.g_tip);
+            for i in 0..n {
+                self.tau[i] =
+                    self.m_act[i] - self.k[i] * (theta[i] - self.theta0) - self.c[i] * omega[i];
+                self.rate[i] = omega[i];
+            }
+            self.mass_ok = self.chain.factor_mass();
+            if self.mass_ok {
+                self.chain.acceleration(&self.tau, f_tip, &mut self.thdd);
+            } else {
+                self.thdd.iter_mut().for_each(|v| *v = f64::NAN);
+            }
+        }
+    }
+
+    /// The energy integrands of MODEL.md §6 at the last `evaluate`, in state order.
+    pub(super) fn energy_rates(&self, y: &[f64]) -> [f64; ENERGIES] {
+        let n = self.n;
+        let theta = &y[n..2 * n];
+        let line = &self.line;
+        let mut e_el = 0.0;
+        let mut w_act = 0.0;
+        let mut w_ext = 0.0;
+        let mut w_damp = 0.0;
+        let mut w_mod = 0.0;
+        for i in 0..n {
+            let d = theta[i] - self.theta0;
+            let r = self.rate[i];
+            e_el += line.u[i] * line.i_cell[i];
+            w_act += self.m_act[i] * r;
+            w_ext += self.g_tip[i] * r;
+            w_damp += self.c[i] * r * r;
+            // k̇_i = dk_i/dQ_i · i_i.
+            w_mod += 0.5 * self.dk[i] * line.i_cell[i] * d * d;
+        }
+        [
+            self.u_in * line.terminal_current(),
+            line.joule_power(),
+            e_el,
+            w_act,
+            w_ext,
+            w_damp,
+            w_mod,
+        ]
+    }
+
+    /// All outputs of MODEL.md §6 at (t, y).
+    pub fn outputs(&mut self, t: f64, y: &[f64], out: &mut Outputs) {
+        let n = self.n;
+        self.evaluate(t, y);
+        let l = self.params.l;
+        out.i = self.line.terminal_current();
+        out.theta_tip = self.chain.phi[n - 1];
+        let tip = self.chain.tip();
+        out.x_tip = tip[0];
+        out.y_tip = tip[1];
+        out.q = y[..n].iter().sum();
+        let h = 2.0 * self.params.h_p + self.params.h_s;
+        out.strain = h * out.theta_tip / (2.0 * l);
+        let e = self.energy_offset();
+        out.w_in = y[e];
+        out.w_joule = y[e + 1];
+        out.e_el = y[e + 2];
+        out.w_act = y[e + 3];
+        out.w_ext = y[e + 4];
+        out.w_damp = y[e + 5];
+        out.w_mod = y[e + 6];
+        out.e_kin = if self.massless {
+            0.0
+        } else {
+            self.chain.kinetic_energy()
+        };
+        out.e_pot = (0..n)
+            .map(|i| {
+                let d = y[n + i] - self.theta0;
+                0.5 * self.k[i] * d * d
+            })
+            .sum();
+        for k in 0..STATIONS {
+            let x = l * k as f64 / (STATIONS - 1) as f64;
+            out.v[k] = self.voltage_at(x);
+            let p = self.chain.point_at(x);
+            out.shape_x[k] = p[0];
+            out.shape_y[k] = p[1];
+        }
+    }
+
+    /// v(x): linear interpolation of (0, U), (x_1, v_1), …, (x_n, v_n), held beyond x_n.
+    fn voltage_at(&self, x: f64) -> f64 {
+        let n = self.n;
+        let node = |i: usize| (i as f64 + 0.5) * self.seg;
+        if x <= node(0) {
+            let w = x / node(0);
+            return self.u_in + w * (self.line.v[0] - self.u_in);
+        }
+        for i in 0..n - 1 {
+            if x <= node(i + 1) {
+                let w = (x - node(i)) / self.seg;
+                return self.line.v[i] + w * (self.line.v[i + 1] - self.line.v[i]);
+            }
+        }
+        self.line.v[n - 1]
+    }
+
+    /// Read access to the electrical line after an `outputs`/`rhs` evaluation (tests).
+    pub fn line(&self) -> &Line {
+        &self.line
+    }
+
+    /// The chain (tests: mass matrix, Coriolis terms).
+    pub fn chain_mut(&mut self) -> &mut Chain {
+        &mut self.chain
+    }
+
+    /// k_i and M_i of the last evaluation (tests: static equilibrium).
+    pub fn stiffness_and_moment(&self) -> (&[f64], &[f64]) {
+        (&self.k, &self.m_act)
+    }
+}
+
+impl OdeSystem for Actuator {
+    fn dim(&self) -> usize {
+        self.dim
+    }
+
+    fn rhs(&mut self, t: f64, y: &[f64], f: &mut [f64]) {
+        let n = self.n;
+        self.evaluate(t, y);
+        f[..n].copy_from_slice(&self.line.i_cell);
+        f[n..2 * n].copy_from_slice(&self.rate);
+        if !self.massless {
+            f[2 * n..3 * n].copy_from_slice(&self.thdd);
+        }
+        let e = self.energy_offset();
+        f[e..].copy_from_slice(&self.energy_rates(y));
+    }
+
+    fn time_derivative(&mut self, t: f64, y: &[f64], dfdt: &mut [f64]) {
+        self.time_derivative_impl(t, y, dfdt);
+    }
+
+    fn jacobian(&mut self, t: f64, y: &[f64]) {
+        self.jacobian_impl(t, y);
+    }
+
+    fn factorize(&mut self, c: f64) -> bool {
+        self.factorize_impl(c)
+    }
+
+    fn solve(&mut self, b: &mut [f64]) {
+        self.solve_impl(b);
+    }
+}

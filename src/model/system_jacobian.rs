@@ -1,0 +1,298 @@
+//! The analytic Jacobian of the actuator and the structured solve of the Rosenbrock
+//! iteration matrix W = c·I − J.
+//!
+//! J is block lower triangular (the electrical side does not feel the mechanics, and the
+//! 7 energy states are pure quadratures, so their columns are zero):
+//!
+//! ```text
+//!  with inertia                              massless
+//!         Q      θ      θ̇     E                     Q      θ     E
+//!  Q  [ J_QQ    0      0     0 ]              Q  [ J_QQ    0     0 ]
+//!  θ  [  0      0      I     0 ]              θ  [ J_θQ  J_θθ    0 ]
+//!  θ̇  [ J_ωQ  J_ωθ   J_ωω    0 ]              E  [ J_EQ  J_Eθ    0 ]
+//!  E  [ J_EQ  J_Eθ   J_Eω    0 ]
+//! ```
+//!
+//! W x = b is then solved by substitution with two n×n LU factorizations:
+//! 1. (cI − J_QQ) x_Q = b_Q;
+//! 2. the θ rows give x_θ = (b_θ + x_ω)/c; putting that into the θ̇ rows leaves the Schur
+//!    complement (cI − J_ωω − J_ωθ/c) x_ω = b_ω + J_ωQ x_Q + J_ωθ b_θ/c
+//!    (massless: (cI − J_θθ) x_θ = b_θ + J_θQ x_Q);
+//! 3. x_E = (b_E + J_EQ x_Q + J_Eθ x_θ + J_Eω x_ω)/c.
+//!
+//! J_QQ is dense (every cell current depends on every cell voltage through the node
+//! solve): each column is one tridiagonal solve (electrical.rs). J_ωQ = M̂⁻¹ diag(∂τ/∂Q),
+//! J_ωθ, J_ωω come from mechanics_jacobian.rs. Nothing here allocates.
+
+use super::linalg::{lu_factor, lu_solve};
+use super::system::{Actuator, ENERGIES};
+
+impl Actuator {
+    /// Number of non-energy states (the columns of the energy rows).
+    fn ncol(&self) -> usize {
+        self.dim - ENERGIES
+    }
+
+    pub(super) fn jacobian_impl(&mut self, t: f64, y: &[f64]) {
+        let n = self.n;
+        self.evaluate(t, y);
+        if !self.mass_ok {
+            self.jqq.iter_mut().for_each(|v| *v = f64::NAN);
+            return;
+        }
+        self.line.jacobian_qq(&mut self.jqq);
+        self.chain
+            .tip_force_theta_jacobian(self.f_tip, &mut self.gjac);
+        let theta = &y[n..2 * n];
+        if self.massless {
+            self.jmq.iter_mut().for_each(|v| *v = 0.0);
+            for i in 0..n {
+                let d = theta[i] - self.theta0;
+                // θ̇_i = (M_i − k_i Δ_i + g_i)/c_i, c_i = β k_i.
+                self.jmq[i * n + i] =
+                    (self.dm[i] - self.dk[i] * d - self.rate[i] * self.beta * self.dk[i])
+                        / self.c[i];
+                for m in 0..n {
+                    let kd = if m == i { self.k[i] } else { 0.0 };
+                    self.jmt[i * n + m] = (self.gjac[i * n + m] - kd) / self.c[i];
+                }
+            }
+        } else {
+            let omega = &y[2 * n..3 * n];
+            for i in 0..n {
+                let d = theta[i] - self.theta0;
+                self.col2[i] = self.dm[i] - self.dk[i] * d - self.beta * self.dk[i] * omega[i];
+            }
+            self.chain
+                .inverse_mass_scaled(&self.col2, &mut self.jmq, &mut self.col);
+            self.chain.acceleration_jacobian(
+                &self.k,
+                &self.c,
+                self.f_tip,
+                &mut self.jmt,
+                &mut self.jmw,
+                &mut self.bmat,
+                &mut self.col,
+            );
+        }
+        self.energy_jacobian(y);
+    }
+
+    /// Rows of the 7 energy integrands (row-major 7 × ncol).
+    fn energy_jacobian(&mut self, y: &[f64]) {
+        let n = self.n;
+        let nc = self.ncol();
+        let theta = &y[n..2 * n];
+        self.je.iter_mut().for_each(|v| *v = 0.0);
+        let je = &mut self.je;
+        let line = &self.line;
+        let jqq = &self.jqq;
+        for m in 0..n {
+            let mut s_in = 0.0;
+            let mut s_el = 0.0;
+            let mut s_mod = 0.0;
+            for i in 0..n {
+                let d = theta[i] - self.theta0;
+                s_in += jqq[i * n + m];
+                s_el += line.u[i] * jqq[i * n + m];
+                s_mod += 0.5 * self.dk[i] * jqq[i * n + m] * d * d;
+            }
+            let dm_ = theta[m] - self.theta0;
+            let r0 = self.u_in * s_in;
+            let r2 = s_el + line.i_cell[m] * line.du_dq[m];
+            je[m] = r0;
+            je[nc + m] = r0 - r2; // W_joule = U i − Σ u_i i_i exactly
+            je[2 * nc + m] = r2;
+            je[6 * nc + m] = s_mod + 0.5 * self.d2k[m] * line.i_cell[m] * dm_ * dm_;
+            je[6 * nc + n + m] = self.dk[m] * line.i_cell[m] * dm_;
+        }
+        if self.massless {
+            for m in 0..n {
+                let (mut a3, mut a4, mut a5) = (0.0, 0.0, 0.0);
+                for i in 0..n {
+                    let jt = self.jmt[i * n + m];
+                    a3 += self.m_act[i] * jt;
+                    a4 += self.gjac[i * n + m] * self.rate[i] + self.g_tip[i] * jt;
+                    a5 += 2.0 * self.c[i] * self.rate[i] * jt;
+                }
+                let jq = self.jmq[m * n + m];
+                let f = self.rate[m];
+                je[3 * nc + m] = self.dm[m] * f + self.m_act[m] * jq;
+                je[3 * nc + n + m] = a3;
+                je[4 * nc + m] = self.g_tip[m] * jq;
+                je[4 * nc + n + m] = a4;
+                je[5 * nc + m] = self.beta * self.dk[m] * f * f + 2.0 * self.c[m] * f * jq;
+                je[5 * nc + n + m] = a5;
+            }
+        } else {
+            for m in 0..n {
+                let w = self.rate[m];
+                let mut a4 = 0.0;
+                for j in 0..n {
+                    a4 += self.gjac[j * n + m] * self.rate[j];
+                }
+                je[3 * nc + m] = self.dm[m] * w;
+                je[3 * nc + 2 * n + m] = self.m_act[m];
+                je[4 * nc + n + m] = a4;
+                je[4 * nc + 2 * n + m] = self.g_tip[m];
+                je[5 * nc + m] = self.beta * self.dk[m] * w * w;
+                je[5 * nc + 2 * n + m] = 2.0 * self.c[m] * w;
+            }
+        }
+    }
+
+    pub(super) fn factorize_impl(&mut self, c: f64) -> bool {
+        let n = self.n;
+        if !(c.is_finite() && c != 0.0) {
+            return false;
+        }
+        for i in 0..n {
+            for m in 0..n {
+                let id = if i == m { c } else { 0.0 };
+                self.w1[i * n + m] = id - self.jqq[i * n + m];
+                self.w2[i * n + m] = if self.massless {
+                    id - self.jmt[i * n + m]
+                } else {
+                    id - self.jmw[i * n + m] - self.jmt[i * n + m] / c
+                };
+            }
+        }
+        if !lu_factor(&mut self.w1, &mut self.piv1, n)
+            || !lu_factor(&mut self.w2, &mut self.piv2, n)
+        {
+            return false;
+        }
+        self.c_fact = c;
+        true
+    }
+
+    pub(super) fn solve_impl(&mut self, b: &mut [f64]) {
+        let n = self.n;
+        let c = self.c_fact;
+        let nc = self.ncol();
+        // 1. Electrical block.
+        self.x[..n].copy_from_slice(&b[..n]);
+        lu_solve(&self.w1, &self.piv1, n, &mut self.x[..n]);
+        // 2. Mechanical block through the n×n Schur complement.
+        for i in 0..n {
+            let mut s = if self.massless {
+                b[n + i]
+            } else {
+                b[2 * n + i]
+            };
+            for m in 0..n {
+                s += self.jmq[i * n + m] * self.x[m];
+                if !self.massless {
+                    s += self.jmt[i * n + m] * b[n + m] / c;
+                }
+            }
+            self.col[i] = s;
+        }
+        lu_solve(&self.w2, &self.piv2, n, &mut self.col);
+        if self.massless {
+            self.x[n..2 * n].copy_from_slice(&self.col);
+        } else {
+            for i in 0..n {
+                self.x[n + i] = (b[n + i] + self.col[i]) / c;
+                self.x[2 * n + i] = self.col[i];
+            }
+        }
+        // 3. Energies: pure quadratures, substitution.
+        for r in 0..ENERGIES {
+            let mut s = b[nc + r];
+            for (jv, xv) in self.je[r * nc..(r + 1) * nc].iter().zip(&self.x) {
+                s += jv * xv;
+            }
+            b[nc + r] = s / c;
+        }
+        b[..nc].copy_from_slice(&self.x);
+    }
+
+    /// ∂f/∂t = ∂f/∂U·dU/dt + ∂f/∂F·dF/dt (the input ramps of `Input`), analytic.
+    pub(super) fn time_derivative_impl(&mut self, t: f64, y: &[f64], dfdt: &mut [f64]) {
+        let n = self.n;
+        let nc = self.ncol();
+        self.evaluate(t, y);
+        dfdt.iter_mut().for_each(|v| *v = 0.0);
+        let du = self.input.du;
+        let df = self.input.df_tip;
+        // ∂i_i/∂U in col.
+        self.line.cell_current_input_derivative(&mut self.col);
+        for i in 0..n {
+            dfdt[i] = self.col[i] * du;
+        }
+        // ∂(J_tipᵀF)/∂t in θ, in x[..n].
+        self.chain.tip_force_theta(df, &mut self.x[..n]);
+        let theta = &y[n..2 * n];
+        let (mut r3, mut r4, mut r5) = (0.0, 0.0, 0.0);
+        if self.massless {
+            for i in 0..n {
+                let dr = self.x[i] / self.c[i];
+                dfdt[n + i] = dr;
+                r3 += self.m_act[i] * dr;
+                r4 += self.x[i] * self.rate[i] + self.g_tip[i] * dr;
+                r5 += 2.0 * self.c[i] * self.rate[i] * dr;
+            }
+        } else if self.mass_ok {
+            self.chain.tip_force_phi(df, &mut self.col2);
+            self.chain.solve_phi_to_theta(&mut self.col2);
+            dfdt[2 * n..3 * n].copy_from_slice(&self.col2);
+            for i in 0..n {
+                r4 += self.x[i] * self.rate[i];
+            }
+        } else {
+            dfdt[2 * n..3 * n].iter_mut().for_each(|v| *v = f64::NAN);
+        }
+        let (mut s_in, mut s_el, mut s_mod) = (0.0, 0.0, 0.0);
+        for i in 0..n {
+            let d = theta[i] - self.theta0;
+            s_in += self.col[i];
+            s_el += self.line.u[i] * self.col[i];
+            s_mod += 0.5 * self.dk[i] * self.col[i] * d * d;
+        }
+        let r0 = du * (self.line.terminal_current() + self.u_in * s_in);
+        let r2 = du * s_el;
+        let e = nc;
+        dfdt[e] = r0;
+        dfdt[e + 1] = r0 - r2;
+        dfdt[e + 2] = r2;
+        dfdt[e + 3] = r3;
+        dfdt[e + 4] = r4;
+        dfdt[e + 5] = r5;
+        dfdt[e + 6] = du * s_mod;
+    }
+
+    /// The full analytic Jacobian ∂f/∂y at (t, y) as a dense matrix (tests, and importers
+    /// that want it); `jac` is resized to dim × dim if needed.
+    pub fn dense_jacobian(&mut self, t: f64, y: &[f64], jac: &mut nalgebra::DMatrix<f64>) {
+        let n = self.n;
+        let dim = self.dim;
+        let nc = self.ncol();
+        self.jacobian_impl(t, y);
+        if jac.nrows() != dim || jac.ncols() != dim {
+            *jac = nalgebra::DMatrix::zeros(dim, dim);
+        }
+        jac.fill(0.0);
+        for i in 0..n {
+            for m in 0..n {
+                jac[(i, m)] = self.jqq[i * n + m];
+                if self.massless {
+                    jac[(n + i, m)] = self.jmq[i * n + m];
+                    jac[(n + i, n + m)] = self.jmt[i * n + m];
+                } else {
+                    jac[(2 * n + i, m)] = self.jmq[i * n + m];
+                    jac[(2 * n + i, n + m)] = self.jmt[i * n + m];
+                    jac[(2 * n + i, 2 * n + m)] = self.jmw[i * n + m];
+                }
+            }
+            if !self.massless {
+                jac[(n + i, 2 * n + i)] = 1.0;
+            }
+        }
+        for r in 0..ENERGIES {
+            for c in 0..nc {
+                jac[(nc + r, c)] = self.je[r * nc + c];
+            }
+        }
+    }
+}
