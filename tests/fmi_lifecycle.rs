@@ -383,7 +383,8 @@ fn tolerance_of_setup_experiment_is_the_solver_rtol() {
     }
     assert_eq!(fmu.do_step(0.0, 0.5), fmi2OK);
     sim.do_step(0.5).expect("step");
-    assert_eq!(bits(&fmu.outputs()), bits(&sim_outputs(&sim)));
+    let loose = fmu.outputs();
+    assert_eq!(bits(&loose), bits(&sim_outputs(&sim)));
     // Without: the rtol parameter.
     let fmu = Fmu::new("rtol");
     assert_eq!(fmu.set_real(&[vr("rtol")], &[1e-8]), fmi2OK);
@@ -398,6 +399,12 @@ fn tolerance_of_setup_experiment_is_the_solver_rtol() {
     assert_eq!(fmu.do_step(0.0, 0.5), fmi2OK);
     sim.do_step(0.5).expect("step");
     assert_eq!(bits(&fmu.outputs()), bits(&sim_outputs(&sim)));
+    // The two tolerances do give different numbers (so the test can tell them apart).
+    let fmu = Fmu::new("tol-default");
+    fmu.init();
+    assert_eq!(fmu.set_real(&[vr("U")], &[0.2]), fmi2OK);
+    assert_eq!(fmu.do_step(0.0, 0.5), fmi2OK);
+    assert_ne!(bits(&fmu.outputs()), bits(&loose));
 }
 
 #[test]
