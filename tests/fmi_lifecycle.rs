@@ -545,3 +545,37 @@ fn empty_batches_accept_null_and_nonempty_null_is_named() {
         );
     }
 }
+
+#[test]
+fn start_time_other_than_zero() {
+    let fmu = Fmu::new("t0");
+    assert_eq!(fmu.setup(None, 10.0, Some(10.5)), fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    assert_eq!(fmu.exit_init(), fmi2OK);
+    let mut sim = Simulation::new(Params::default(), 1e-6, 10.0).expect("valid");
+    assert_eq!(fmu.set_real(&[vr("U")], &[1.0]), fmi2OK);
+    sim.set_input(InputVar::U, 1.0);
+    for k in 0..2 {
+        assert_eq!(fmu.do_step(10.0 + 0.25 * k as f64, 0.25), fmi2OK);
+        sim.do_step(0.25).expect("step");
+    }
+    assert_eq!(bits(&fmu.outputs()), bits(&sim_outputs(&sim)));
+    assert_eq!(fmu.last_successful_time(), (fmi2OK, 10.5));
+    assert_eq!(fmu.do_step(0.0, 0.25), fmi2Error);
+    assert_eq!(
+        fmu.last_message(),
+        "fmi2DoStep: currentCommunicationPoint 0 is not the FMU's time 10.5"
+    );
+    assert_eq!(fmu.setup(None, f64::NAN, None), fmi2Error);
+    assert_eq!(fmu.reset(), fmi2OK);
+    assert_eq!(fmu.setup(None, 1.0, Some(0.5)), fmi2Error);
+    assert_eq!(
+        fmu.last_message(),
+        "fmi2SetupExperiment: stopTime 0.5 must be finite and not before startTime 1"
+    );
+    assert_eq!(fmu.setup(Some(-1e-6), 0.0, None), fmi2Error);
+    assert_eq!(
+        fmu.last_message(),
+        "fmi2SetupExperiment: tolerance -0.000001 must be positive and finite"
+    );
+}

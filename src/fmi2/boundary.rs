@@ -17,9 +17,10 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::categories::Category;
 use super::instance::{Dynamic, Failure, FmiResult, Instance};
+use super::logger::Logger;
 use super::state_machine::{check, Call, MachineState};
 use super::types::fmi2Status::{self, *};
-use super::types::{fmi2Component, fmi2FMUstate};
+use super::types::{fmi2CallbackFunctions, fmi2Component, fmi2FMUstate};
 
 const INSTANCE_MAGIC: u64 = 0x5452_494c_4159_4552; // "TRILAYER"
 const STATE_MAGIC: u64 = 0x5452_494c_5354_4154; // "TRILSTAT"
@@ -176,9 +177,26 @@ fn run(
     }
 }
 
-/// `fmi2Instantiate`'s panic boundary: a panic returns NULL.
-pub fn guarded_instantiate(f: impl FnOnce() -> fmi2Component) -> fmi2Component {
-    catch_unwind(AssertUnwindSafe(f)).unwrap_or(std::ptr::null_mut())
+/// `fmi2Instantiate`'s panic boundary: a panic is logged (if there is a logger) and
+/// returns NULL.
+pub fn guarded_instantiate(
+    callbacks: &fmi2CallbackFunctions,
+    f: impl FnOnce() -> fmi2Component,
+) -> fmi2Component {
+    match catch_unwind(AssertUnwindSafe(f)) {
+        Ok(c) => c,
+        Err(payload) => {
+            let text = format!(
+                "fmi2Instantiate: internal error (panic: {})",
+                panic_text(payload.as_ref())
+            );
+            // The logger call itself cannot panic; guard it anyway, never unwind into C.
+            let _ = catch_unwind(AssertUnwindSafe(|| {
+                Logger::new(callbacks, "", true).log(fmi2Fatal, Category::StatusFatal, &text)
+            }));
+            std::ptr::null_mut()
+        }
+    }
 }
 
 // ---- argument helpers ------------------------------------------------------------------

@@ -14,12 +14,11 @@ use std::ffi::c_char;
 use std::ptr::null_mut;
 
 use super::boundary::{
-    fmu_state, free_component, free_fmu_state, guarded, guarded_instantiate, guarded_unchecked,
-    into_component, into_fmu_state, out_ref, slice, slice_mut, text,
+    free_component, guarded, guarded_instantiate, guarded_unchecked, into_component, out_ref,
+    slice, slice_mut, text,
 };
 use super::categories::Category;
-use super::fmu_state::{deserialize, serialize};
-use super::instance::{Failure, Instance};
+use super::instance::Instance;
 use super::logger::Logger;
 use super::state_machine::Call;
 use super::types::fmi2Status::{self, *};
@@ -61,13 +60,14 @@ pub unsafe extern "C" fn fmi2Instantiate(
     _visible: fmi2Boolean,
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
-    guarded_instantiate(|| {
-        if functions.is_null() || !functions.is_aligned() {
-            // No callbacks, so no logger: NULL is all the importer can get.
-            return null_mut();
-        }
-        // SAFETY: non-null and aligned; points to the importer's callbacks (contract).
-        let callbacks = unsafe { *functions };
+    if functions.is_null() || !functions.is_aligned() {
+        // No callbacks, so no logger: NULL is all the importer can get.
+        return null_mut();
+    }
+    // SAFETY: non-null and aligned; points to the importer's callbacks (contract). A
+    // plain copy of five pointers: nothing here can panic.
+    let callbacks = unsafe { *functions };
+    guarded_instantiate(&callbacks, || {
         let on = loggingOn != fmi2False;
         let fail = |logger: Logger, text: &str| {
             logger.log(
@@ -294,145 +294,6 @@ pub unsafe extern "C" fn fmi2SetString(
     }
 }
 
-// ---- FMU state ----------------------------------------------------------------------------
-
-/// Saves the whole instance state. `*FMUstate == NULL` allocates; otherwise it must be a
-/// state from an earlier call, which is overwritten in place.
-///
-/// # Safety
-/// Common contract; `FMUstate` points to NULL or to an FMU state of this library.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2GetFMUstate(
-    c: fmi2Component,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(c, Call::GetFMUstate, |i| {
-            let out = out_ref(FMUstate, "FMUstate")?;
-            if out.is_null() {
-                *out = into_fmu_state(i.d.clone());
-            } else {
-                fmu_state(*out, "*FMUstate")?.state = i.d.clone();
-            }
-            Ok(fmi2OK)
-        })
-    }
-}
-
-/// Restores a state saved by any instance of this FMU (it carries its parameters).
-///
-/// # Safety
-/// Common contract; `FMUstate` is an FMU state of this library.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
-    // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(c, Call::SetFMUstate, |i| {
-            let h = fmu_state(FMUstate, "FMUstate")?;
-            i.set_fmu_state(&h.state)
-        })
-    }
-}
-
-/// Frees `*FMUstate` and sets it to NULL; `*FMUstate == NULL` is a no-op.
-///
-/// # Safety
-/// Common contract; `FMUstate` points to NULL or to an FMU state of this library.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2FreeFMUstate(
-    c: fmi2Component,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(c, Call::FreeFMUstate, |_| {
-            free_fmu_state(out_ref(FMUstate, "FMUstate")?)?;
-            Ok(fmi2OK)
-        })
-    }
-}
-
-/// # Safety
-/// Common contract; `FMUstate` is an FMU state of this library, `size` writable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    size: *mut usize,
-) -> fmi2Status {
-    // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(c, Call::SerializedFMUstateSize, |_| {
-            let h = fmu_state(FMUstate, "FMUstate")?;
-            let out = out_ref(size, "size")?;
-            *out = serialize(&h.state).len();
-            Ok(fmi2OK)
-        })
-    }
-}
-
-/// Writes the serialized state into `serializedState[0..n]`, `n` as reported by
-/// fmi2SerializedFMUstateSize; a smaller `size` is refused.
-///
-/// # Safety
-/// Common contract; `serializedState` holds `size` writable bytes.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2SerializeFMUstate(
-    c: fmi2Component,
-    FMUstate: fmi2FMUstate,
-    serializedState: *mut fmi2Byte,
-    size: usize,
-) -> fmi2Status {
-    // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(c, Call::SerializeFMUstate, |_| {
-            let h = fmu_state(FMUstate, "FMUstate")?;
-            let bytes = serialize(&h.state);
-            if size < bytes.len() {
-                return Err(Failure::error(format!(
-                    "size {size} is smaller than the serialized state ({} bytes, see fmi2SerializedFMUstateSize)",
-                    bytes.len()
-                )));
-            }
-            let out = slice_mut(serializedState as *mut u8, size, "serializedState[]")?;
-            out[..bytes.len()].copy_from_slice(&bytes);
-            Ok(fmi2OK)
-        })
-    }
-}
-
-/// Reads serialized bytes (from any process or instance of this FMU). `*FMUstate == NULL`
-/// allocates a new state; otherwise that state is overwritten. Bad bytes are refused
-/// with a message saying what was wrong, and `*FMUstate` is left as it was.
-///
-/// # Safety
-/// Common contract; `serializedState` holds `size` bytes; `FMUstate` points to NULL or to
-/// an FMU state of this library.
-#[no_mangle]
-pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
-    c: fmi2Component,
-    serializedState: *const fmi2Byte,
-    size: usize,
-    FMUstate: *mut fmi2FMUstate,
-) -> fmi2Status {
-    // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(c, Call::DeSerializeFMUstate, |_| {
-            let bytes = slice(serializedState as *const u8, size, "serializedState[]")?;
-            let out = out_ref(FMUstate, "FMUstate")?;
-            let state = deserialize(bytes)
-                .map_err(|e| Failure::error(format!("serialized state refused: {e}")))?;
-            if out.is_null() {
-                *out = into_fmu_state(state);
-            } else {
-                fmu_state(*out, "*FMUstate")?.state = state;
-            }
-            Ok(fmi2OK)
-        })
-    }
-}
-
 /// Not provided (no providesDirectionalDerivative): logs why and returns fmi2Error.
 ///
 /// # Safety
@@ -454,6 +315,8 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
         })
     }
 }
+
+pub use super::exports_state::*;
 
 // ---- Co-Simulation -----------------------------------------------------------------------
 

@@ -295,6 +295,11 @@ fn read_payload(r: &mut Reader) -> Result<Dynamic, String> {
     } else {
         None
     };
+    if let Some(sim) = &sim {
+        if *sim.params() != params {
+            return Err("the parameters disagree with the simulation's".into());
+        }
+    }
     if sim.is_none()
         && matches!(
             machine,

@@ -1,7 +1,8 @@
 //! The FMI 2.0 Co-Simulation C ABI: the only module with `unsafe`. Knows no physics.
 //!
 //! - [`types`]: the C types of the standard's headers, transcribed once;
-//! - [`exports`]: the 34 `#[no_mangle]` functions, each a few lines handing off to safe code;
+//! - [`exports`] (+ [`exports_state`]): the 34 `#[no_mangle]` functions, each a few lines
+//!   handing off to safe code;
 //! - [`boundary`]: handles, NULL/length helpers, the panic boundary;
 //! - [`state_machine`]: the Co-Simulation call-order table and its one check;
 //! - [`instance`] and [`dispatch`] (safe): the instance, its life cycle, `fmi2DoStep`,
@@ -14,6 +15,7 @@ pub mod boundary;
 pub mod categories;
 pub mod dispatch;
 pub mod exports;
+pub mod exports_state;
 pub mod fmu_state;
 pub mod instance;
 pub mod logger;
