@@ -579,3 +579,49 @@ fn start_time_other_than_zero() {
         "fmi2SetupExperiment: tolerance -0.000001 must be positive and finite"
     );
 }
+
+#[test]
+fn clamp_warnings_are_logged_once_per_law_and_run_with_fmi2_warning() {
+    let fmu = Fmu::new("clamp");
+    for run in 0..2 {
+        assert_eq!(fmu.set_real(&[vr("U")], &[2.5]), fmi2OK);
+        assert_eq!(fmu.setup(None, 0.0, None), fmi2OK);
+        assert_eq!(fmu.enter_init(), fmi2OK);
+        let mut statuses = vec![fmu.exit_init()];
+        let mut t = 0.0;
+        for _ in 0..40 {
+            statuses.push(fmu.do_step(t, 0.05));
+            t += 0.05;
+        }
+        let warnings: Vec<Record> = fmu
+            .records()
+            .into_iter()
+            .filter(|r| r.status == fmi2Warning)
+            .collect();
+        assert!(
+            !warnings.is_empty(),
+            "run {run}: U = 2.5 V is beyond the fitted laws"
+        );
+        let mut texts: Vec<&str> = warnings.iter().map(|r| r.message.as_str()).collect();
+        for r in &warnings {
+            assert_eq!(r.category, "logStatusWarning");
+            assert!(
+                r.message.contains("beyond its characterized range"),
+                "{}",
+                r.message
+            );
+        }
+        let n = texts.len();
+        texts.sort();
+        texts.dedup();
+        assert_eq!(texts.len(), n, "each law warned once per run: {texts:?}");
+        // A call that logged a warning returned fmi2Warning, the others fmi2OK.
+        let warned = statuses.iter().filter(|&&s| s == fmi2Warning).count();
+        assert!((1..=4).contains(&warned), "{statuses:?}");
+        assert!(n <= 4, "{texts:?}");
+        assert!(statuses.iter().all(|&s| s == fmi2OK || s == fmi2Warning));
+        assert_eq!(*statuses.last().expect("steps"), fmi2OK, "{statuses:?}");
+        fmu.clear_log();
+        assert_eq!(fmu.reset(), fmi2OK);
+    }
+}
