@@ -83,15 +83,17 @@ impl Instance {
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         check_lengths(vrs.len(), out.len())?;
-        let vars = vrs
-            .iter()
-            .map(|&vr| lookup(vr, VarType::Real))
-            .collect::<Result<Vec<_>, _>>()?;
-        if vars.iter().any(|v| Self::needs_sim(v)) {
+        // Two passes over the table (an index each), so that nothing is allocated per call.
+        let mut need_sim = false;
+        for &vr in vrs {
+            need_sim |= Self::needs_sim(lookup(vr, VarType::Real)?);
+        }
+        if need_sim {
             self.d.sim()?;
         }
         let d = &self.d;
-        for (v, o) in vars.iter().zip(out.iter_mut()) {
+        for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
+            let v = lookup(vr, VarType::Real)?;
             *o = match (v.slot, d.sim.as_ref()) {
                 (Slot::RealParam { get, .. }, _) => get(&d.params),
                 (Slot::Input(which), _) => d.inputs[which.index()],
@@ -105,7 +107,6 @@ impl Instance {
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         check_lengths(vrs.len(), values.len())?;
-        let mut vars = Vec::with_capacity(vrs.len());
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = lookup(vr, VarType::Real)?;
             self.check_settable(v)?;
@@ -115,9 +116,9 @@ impl Instance {
                     v.name
                 )));
             }
-            vars.push(v);
         }
-        for (v, &x) in vars.iter().zip(values) {
+        for (&vr, &x) in vrs.iter().zip(values) {
+            let v = lookup(vr, VarType::Real)?;
             match v.slot {
                 Slot::Input(which) => {
                     self.d.inputs[which.index()] = x;
