@@ -624,4 +624,10 @@ fn clamp_warnings_are_logged_once_per_law_and_run_with_fmi2_warning() {
         fmu.clear_log();
         assert_eq!(fmu.reset(), fmi2OK);
     }
+    assert_eq!(fmu.setup(Some(0.5), 0.0, None), fmi2Warning);
+    assert_eq!(
+        fmu.last_message(),
+        "fmi2SetupExperiment: tolerance 5e-1 is outside [1e-14, 1e-1]; using 1e-1"
+    );
+    assert_eq!(fmu.records().last().map(|r| r.status), Some(fmi2Warning));
 }

@@ -105,6 +105,14 @@ impl Dynamic {
     }
 }
 
+/// `[min, max]` of the `rtol` parameter in the variable table.
+fn rtol_range() -> (f64, f64) {
+    let v = crate::variables::by_name("rtol");
+    let lo = v.and_then(|v| v.min).unwrap_or(f64::MIN_POSITIVE);
+    let hi = v.and_then(|v| v.max).unwrap_or(1.0);
+    (lo, hi)
+}
+
 fn input_start_values() -> [f64; 3] {
     use crate::variables::{variables, Slot, Start};
     let mut u = [0.0; 3];
@@ -221,12 +229,29 @@ impl Instance {
                 )));
             }
         }
+        // A tolerance outside the range of the rtol parameter (variable table min/max) is
+        // clamped into it, with a warning: the integrator is not meant for rtol > 0.1 and
+        // cannot honour rtol < 1e-14 in double precision.
+        let mut status = fmi2OK;
+        let tolerance = tolerance.map(|tol| {
+            let (lo, hi) = rtol_range();
+            let clamped = tol.clamp(lo, hi);
+            if clamped != tol {
+                self.log(
+                    fmi2Warning,
+                    Category::StatusWarning,
+                    &format!("tolerance {tol:e} is outside [{lo:e}, {hi:e}]; using {clamped:e}"),
+                );
+                status = fmi2Warning;
+            }
+            clamped
+        });
         self.d.tolerance = tolerance;
         self.d.start_time = start_time;
         self.d.stop_time = stop_time;
         self.d.last_successful_time = start_time;
         self.d.sim = None;
-        Ok(fmi2OK)
+        Ok(status)
     }
 
     pub fn enter_initialization_mode(&mut self) -> FmiResult {
