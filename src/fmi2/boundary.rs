@@ -61,7 +61,8 @@ unsafe fn handle<'a>(c: fmi2Component) -> Option<&'a mut InstanceHandle> {
 /// `fmi2FreeInstance`: frees in every state; NULL and foreign pointers are ignored.
 ///
 /// # Safety
-/// As [`handle`]; `c` is not used again by the importer.
+/// `c` is NULL or a pointer from [`into_component`] (a foreign pointer to readable
+/// memory is refused by the magic number); `c` is not used again by the importer.
 pub unsafe fn free_component(c: fmi2Component) {
     // SAFETY: forwarded contract of this function.
     if unsafe { handle(c) }.is_none() {
@@ -102,7 +103,7 @@ fn category_of(status: fmi2Status) -> Category {
 /// boundary; log a failure with the function name and return its status.
 ///
 /// # Safety
-/// As [`handle`]. `f` may do unsafe pointer work on the call's other arguments.
+/// As [`free_component`], without the last clause. `f` may do unsafe pointer work on the call's other arguments.
 pub unsafe fn guarded(
     c: fmi2Component,
     call: Call,
