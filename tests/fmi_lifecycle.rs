@@ -631,3 +631,41 @@ fn clamp_warnings_are_logged_once_per_law_and_run_with_fmi2_warning() {
     );
     assert_eq!(fmu.records().last().map(|r| r.status), Some(fmi2Warning));
 }
+
+/// What the FMU Compliance Checker does at every output point: read every variable with
+/// the getter of its type. Must succeed in every state where getters are allowed.
+#[test]
+fn every_variable_reads_in_every_state_like_the_compliance_checker() {
+    use trilayer_fmu::variables::VarType;
+    let read_all = |fmu: &Fmu, when: &str| {
+        for v in variables() {
+            let s = match v.ty {
+                VarType::Real => fmu.get_real(&[v.vr]).0,
+                VarType::Integer => fmu.get_integer(&[v.vr]).0,
+                VarType::Boolean => fmu.get_boolean(&[v.vr]).0,
+            };
+            assert_eq!(s, fmi2OK, "{} {when}: {:?}", v.name, fmu.messages());
+        }
+        let (s, values) = fmu.get_real(
+            &variables()
+                .iter()
+                .filter(|v| v.ty == VarType::Real)
+                .map(|v| v.vr)
+                .collect::<Vec<_>>(),
+        );
+        assert_eq!(s, fmi2OK);
+        assert!(values.iter().all(|x| x.is_finite()), "{when}");
+    };
+    let fmu = Fmu::new("checker");
+    read_all(&fmu, "instantiated");
+    assert_eq!(fmu.setup(None, 0.0, Some(0.1)), fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    read_all(&fmu, "initializationMode");
+    assert_eq!(fmu.exit_init(), fmi2OK);
+    read_all(&fmu, "stepComplete at t0");
+    assert_eq!(fmu.set_real(&[vr("U")], &[1.0]), fmi2OK);
+    assert_eq!(fmu.do_step(0.0, 0.1), fmi2OK);
+    read_all(&fmu, "stepComplete");
+    assert_eq!(fmu.terminate(), fmi2OK);
+    read_all(&fmu, "terminated");
+}
