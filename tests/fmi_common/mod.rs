@@ -5,6 +5,15 @@
 //! argument, so that the tests read as plain Rust.
 #![allow(dead_code)]
 
+// The recording logger relies on the variadic/non-variadic call compatibility of these
+// ABIs (see `callbacks`); elsewhere (e.g. Apple arm64, where varargs go on the stack) it
+// would be unsound, so refuse to build rather than read garbage.
+#[cfg(not(all(
+    any(target_os = "linux", target_os = "freebsd"),
+    any(target_arch = "x86_64", target_arch = "aarch64")
+)))]
+compile_error!("tests/fmi_common: the recording logger needs x86-64 or AArch64 Linux");
+
 use std::ffi::{c_char, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
