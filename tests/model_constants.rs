@@ -1,6 +1,8 @@
 //! Reported constants (MODEL.md §7): EI, natural frequencies, time constants, and the
 //! chain's convergence to Euler–Bernoulli as 1/n².
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations
+
 use trilayer_fmu::model::{Actuator, Params};
 
 fn actuator(n: usize) -> Actuator {

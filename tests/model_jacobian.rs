@@ -2,6 +2,8 @@
 //! solve of W = c·I − J against a dense nalgebra LU, at random states, n = 1..8, both
 //! variants, with a tip force, an input ramp and κ₀ ≠ 0.
 
+#![allow(clippy::needless_range_loop)] // index loops mirror the equations
+
 use nalgebra::{DMatrix, DVector};
 use trilayer_fmu::model::{Actuator, Input, Params};
 use trilayer_fmu::solver::OdeSystem;

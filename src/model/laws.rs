@@ -131,7 +131,6 @@ impl ClampedPoly {
         if self.coeffs[..self.len].iter().any(|c| !c.is_finite()) {
             return f64::NAN;
         }
-        let _ = a0;
         min
     }
 }

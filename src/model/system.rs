@@ -414,6 +414,11 @@ impl Actuator {
         self.line.v[n - 1]
     }
 
+    /// The material laws.
+    pub fn laws(&self) -> &Laws {
+        &self.laws
+    }
+
     /// Read access to the electrical line after an `outputs`/`rhs` evaluation (tests).
     pub fn line(&self) -> &Line {
         &self.line
