@@ -26,8 +26,20 @@ fn secant_law_inversion_round_trips_to_machine_precision() {
         ..Params::default()
     };
     for p in [Params::default(), benign] {
-        round_trip(&Actuator::new(p).unwrap());
+        let a = Actuator::new(p).unwrap();
+        // Both laws take the verified two-step path; the general loop is tested below.
+        assert!(a.line().fast_inversion());
+        round_trip(&a);
     }
+    // A law whose Newton constant is too large for the two-step path: C_V with a steep
+    // interior rise (positive, Q increasing) goes through the safeguarded loop.
+    let steep = Params {
+        c_c_v: [1e7, 0.0, 0.0, 0.0, 0.0, 0.0, 2e6],
+        ..Params::default()
+    };
+    let a = Actuator::new(steep).unwrap();
+    assert!(!a.line().fast_inversion());
+    round_trip(&a);
 }
 
 fn round_trip(a: &Actuator) {
@@ -62,7 +74,8 @@ fn round_trip(a: &Actuator) {
             let sens = if u == 0.0 { 1.0 } else { (q * du / u).abs() };
             assert!(
                 (ui - u).abs() <= (4.0 + 12.0 * cond * sens) * f64::EPSILON * u.abs(),
-                "u = {u:e}: inverted {ui:e}"
+                "u = {u:e}: inverted {ui:e}, fast {}, cond {cond}, sens {sens}",
+                line.fast_inversion()
             );
             let q2 = line.charge(laws, ui);
             assert!(

@@ -29,6 +29,10 @@ impl ClampEvents {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClampedPoly {
     coeffs: [f64; 7],
+    /// Coefficients of p' and p'' (zero-padded), for the Estrin evaluation in `raw`.
+    d1: [f64; 7],
+    d2: [f64; 7],
+    abs_coeffs: [f64; 7],
     len: usize,
     lo: f64,
     hi: f64,
@@ -39,26 +43,74 @@ impl ClampedPoly {
         let mut coeffs = [0.0; 7];
         let len = c.len().min(7);
         coeffs[..len].copy_from_slice(&c[..len]);
+        let abs_coeffs = coeffs.map(f64::abs);
+        let mut d1 = [0.0; 7];
+        let mut d2 = [0.0; 7];
+        for k in 1..7 {
+            d1[k - 1] = k as f64 * coeffs[k];
+        }
+        for k in 2..7 {
+            d2[k - 2] = (k * (k - 1)) as f64 * coeffs[k];
+        }
         ClampedPoly {
             coeffs,
+            d1,
+            d2,
+            abs_coeffs,
             len,
             lo,
             hi,
         }
     }
 
-    /// Polynomial value, first and second derivative at `a` (no clamping), by Horner.
+    /// Polynomial value, first and second derivative at `a` (no clamping).
+    ///
+    /// Estrin's scheme on the zero-padded degree-6 coefficients: the three polynomials
+    /// share a, a², a⁴ and evaluate in parallel with a dependency depth of 3 instead of
+    /// Horner's 6 (this sits inside the secant-law Newton loop of every cell, every RHS).
     #[inline]
     pub fn raw(&self, a: f64) -> (f64, f64, f64) {
+        let a2 = a * a;
+        let a4 = a2 * a2;
+        let e = |c: &[f64; 7]| {
+            // Plain products: `mul_add` is a libm call unless the target has FMA.
+            let lo = (c[1] * a + c[0]) + a2 * (c[3] * a + c[2]);
+            let hi = (c[5] * a + c[4]) + a2 * c[6];
+            a4 * hi + lo
+        };
+        (e(&self.coeffs), e(&self.d1), e(&self.d2))
+    }
+
+    /// Value and first derivative w.r.t. the argument, clamped (as `eval`, without p'').
+    #[inline]
+    pub fn eval1(&self, a: f64) -> (f64, f64) {
+        let ac = a.clamp(self.lo, self.hi);
+        let a2 = ac * ac;
+        let a4 = a2 * a2;
+        let e = |c: &[f64; 7]| {
+            let lo = (c[1] * ac + c[0]) + a2 * (c[3] * ac + c[2]);
+            let hi = (c[5] * ac + c[4]) + a2 * c[6];
+            a4 * hi + lo
+        };
+        let d = if ac == a { e(&self.d1) } else { 0.0 };
+        (e(&self.coeffs), d)
+    }
+
+    /// Σ|c_k|·|a|^k: the scale of the rounding error of `raw(a).0` (Horner's bound is
+    /// 2·deg·ε times this).
+    #[inline]
+    pub fn abs_sum(&self, a: f64) -> f64 {
+        let a = a.abs();
         let mut p = 0.0;
-        let mut dp = 0.0;
-        let mut d2p = 0.0;
         for k in (0..self.len).rev() {
-            d2p = d2p * a + 2.0 * dp;
-            dp = dp * a + p;
-            p = p * a + self.coeffs[k];
+            p = p * a + self.abs_coeffs[k];
         }
-        (p, dp, d2p)
+        p
+    }
+
+    /// Degree bound (number of coefficients − 1).
+    pub fn degree(&self) -> usize {
+        self.len.saturating_sub(1)
     }
 
     /// Value and derivatives w.r.t. the argument, with the argument clamped: beyond the
@@ -94,10 +146,10 @@ impl ClampedPoly {
     /// Smallest value of the polynomial on `[lo, hi]`: dense sampling, then bisection on
     /// every sign change of the derivative (each interior extremum located to rounding),
     /// plus both ends. A polynomial of degree ≤ 6 has at most 5 extrema, so none is missed
-    /// unless two lie within one sample spacing (1/4000 of the range), where the sampled
+    /// unless two lie within one sample spacing (1/1000 of the range), where the sampled
     /// minimum is then within rounding of the true one anyway.
     pub fn min_on_range(&self) -> f64 {
-        const SAMPLES: usize = 4000;
+        const SAMPLES: usize = 1000;
         let (lo, hi) = (self.lo, self.hi);
         let mut min = self.raw(lo).0.min(self.raw(hi).0);
         let step = (hi - lo) / SAMPLES as f64;
@@ -230,6 +282,26 @@ impl Laws {
         }
     }
 
+    /// The laws the line and the coupling need at a cell voltage `u`: σ_top, σ_bot with
+    /// first derivatives, E_P with two. The C_V fields are left 0 — the secant-law
+    /// inversion has already evaluated C_V, and no caller of this needs it again.
+    #[inline]
+    pub fn at_cell(&self, u: f64) -> LawValues {
+        let (st, dst) = self.sigma_top.eval1(u);
+        let (sb, dsb) = self.sigma_bot.eval1(-u);
+        let (ep, dep, d2ep) = self.e_p.eval(u);
+        LawValues {
+            sigma_top: st,
+            dsigma_top: dst,
+            sigma_bot: sb,
+            dsigma_bot: -dsb,
+            e_p: ep,
+            de_p: dep,
+            d2e_p: d2ep,
+            ..LawValues::default()
+        }
+    }
+
     /// Which laws are driven beyond their characterized range at `u` (a window below
     /// `window_fit_min` is not an event: every run starts there).
     #[inline]
@@ -271,6 +343,19 @@ mod tests {
         // Below the 0.5 V window C_V is held at its 0.5 V value.
         assert_eq!(laws.at(0.1).c_v, laws.c_v.raw(0.5).0);
         assert_eq!(laws.at(0.1).dc_v, 0.0);
+    }
+
+    #[test]
+    fn at_cell_agrees_with_at() {
+        let laws = Laws::new(&Params::default()).unwrap();
+        for &u in &[-2.0, -1.5, -0.7, 0.0, 0.2, 1.1, 1.5, 1.8] {
+            let (a, b) = (laws.at(u), laws.at_cell(u));
+            assert_eq!(
+                (a.sigma_top, a.dsigma_top, a.sigma_bot, a.dsigma_bot),
+                (b.sigma_top, b.dsigma_top, b.sigma_bot, b.dsigma_bot)
+            );
+            assert_eq!((a.e_p, a.de_p, a.d2e_p), (b.e_p, b.de_p, b.d2e_p));
+        }
     }
 
     #[test]
