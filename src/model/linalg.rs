@@ -4,6 +4,28 @@
 //! Written here (not nalgebra's `lu()`/`cholesky()`) because those consume or allocate a
 //! matrix per call, and the iteration matrix is factorized once per solver step.
 
+/// Dot product with four independent accumulators (no bounds checks in the loop, and the
+/// additions pipeline instead of forming one dependency chain).
+#[inline]
+pub fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let len = a.len().min(b.len());
+    let (a, b) = (&a[..len], &b[..len]);
+    let mut acc = [0.0; 4];
+    let mut ca = a.chunks_exact(4);
+    let mut cb = b.chunks_exact(4);
+    for (x, y) in (&mut ca).zip(&mut cb) {
+        acc[0] += x[0] * y[0];
+        acc[1] += x[1] * y[1];
+        acc[2] += x[2] * y[2];
+        acc[3] += x[3] * y[3];
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for (x, y) in ca.remainder().iter().zip(cb.remainder()) {
+        s += x * y;
+    }
+    s
+}
+
 /// LU factorization with partial pivoting of the row-major `n×n` matrix `a`, in place
 /// (unit lower triangle below the diagonal, U on and above). `piv[k]` is the row swapped
 /// with row `k`. Returns `false` if a pivot is zero or anything is not finite.
@@ -28,13 +50,15 @@ pub fn lu_factor(a: &mut [f64], piv: &mut [usize], n: usize) -> bool {
                 a.swap(k * n + c, p * n + c);
             }
         }
-        let inv = 1.0 / a[k * n + k];
-        for r in k + 1..n {
-            let l = a[r * n + k] * inv;
-            a[r * n + k] = l;
+        let (top, rest) = a.split_at_mut((k + 1) * n);
+        let pivot_row = &top[k * n..];
+        let inv = 1.0 / pivot_row[k];
+        for row in rest.chunks_exact_mut(n) {
+            let l = row[k] * inv;
+            row[k] = l;
             if l != 0.0 {
-                for c in k + 1..n {
-                    a[r * n + c] -= l * a[k * n + c];
+                for (x, y) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                    *x -= l * y;
                 }
             }
         }
@@ -48,42 +72,36 @@ pub fn lu_solve(a: &[f64], piv: &[usize], n: usize, b: &mut [f64]) {
         b.swap(k, piv[k]);
     }
     for r in 1..n {
-        let mut s = b[r];
-        for c in 0..r {
-            s -= a[r * n + c] * b[c];
-        }
-        b[r] = s;
+        b[r] -= dot(&a[r * n..r * n + r], &b[..r]);
     }
     for r in (0..n).rev() {
-        let mut s = b[r];
-        for c in r + 1..n {
-            s -= a[r * n + c] * b[c];
-        }
+        let s = b[r] - dot(&a[r * n + r + 1..(r + 1) * n], &b[r + 1..n]);
         b[r] = s / a[r * n + r];
     }
 }
 
 /// Cholesky factorization `A = L Lᵀ` of the symmetric positive definite row-major `a`, in
-/// place (L in the lower triangle; the upper triangle is left untouched). Returns `false`
-/// if `A` is not (numerically) positive definite.
+/// place: L in the lower triangle and Lᵀ mirrored into the upper one (so that both
+/// triangular solves run along contiguous rows). Returns `false` if `A` is not
+/// (numerically) positive definite. Reads only the lower triangle of `A`.
 pub fn cholesky_factor(a: &mut [f64], n: usize) -> bool {
     for j in 0..n {
-        let mut d = a[j * n + j];
-        for k in 0..j {
-            d -= a[j * n + k] * a[j * n + k];
-        }
+        let row_j = &mut a[j * n..(j + 1) * n];
+        let d = row_j[j] - dot(&row_j[..j], &row_j[..j]);
         if !(d > 0.0) || !d.is_finite() {
             return false;
         }
         let ljj = d.sqrt();
-        a[j * n + j] = ljj;
+        row_j[j] = ljj;
         let inv = 1.0 / ljj;
-        for i in j + 1..n {
-            let mut s = a[i * n + j];
-            for k in 0..j {
-                s -= a[i * n + k] * a[j * n + k];
-            }
-            a[i * n + j] = s * inv;
+        // Rows i > j: l_ij = (a_ij − Σ_k l_ik l_jk)/l_jj, mirrored to (j, i).
+        let (upto_j, below) = a.split_at_mut((j + 1) * n);
+        let (head, row_j) = upto_j.split_at_mut(j * n + j + 1);
+        let row_j_l = &head[j * n..j * n + j];
+        for (row_i, mirror) in below.chunks_exact_mut(n).zip(row_j.iter_mut()) {
+            let v = (row_i[j] - dot(&row_i[..j], row_j_l)) * inv;
+            row_i[j] = v;
+            *mirror = v;
         }
     }
     true
@@ -92,17 +110,11 @@ pub fn cholesky_factor(a: &mut [f64], n: usize) -> bool {
 /// `b ← A⁻¹ b` with the factor of [`cholesky_factor`].
 pub fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
     for i in 0..n {
-        let mut s = b[i];
-        for k in 0..i {
-            s -= l[i * n + k] * b[k];
-        }
+        let s = b[i] - dot(&l[i * n..i * n + i], &b[..i]);
         b[i] = s / l[i * n + i];
     }
     for i in (0..n).rev() {
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= l[k * n + i] * b[k];
-        }
+        let s = b[i] - dot(&l[i * n + i + 1..(i + 1) * n], &b[i + 1..n]);
         b[i] = s / l[i * n + i];
     }
 }

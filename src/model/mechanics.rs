@@ -104,18 +104,31 @@ impl Chain {
         )
     }
 
-    /// Assembles A(φ) and c(φ, φ̇) for the configured state.
+    /// Assembles A(φ) and c(φ, φ̇) for the configured state. With the angle-difference
+    /// formulas, c_j = sin φ_j Σ_k a_jk cos φ_k φ̇_k² − cos φ_j Σ_k a_jk sin φ_k φ̇_k²:
+    /// two products with the constant a, one pass over each row.
     pub fn assemble(&mut self) {
         let n = self.n;
+        for (w, pd) in self.work.iter_mut().zip(&self.phid) {
+            *w = pd * pd;
+        }
         for j in 0..n {
-            let mut cj = 0.0;
-            for k in 0..n {
-                let (s, c) = self.sc(j, k);
-                let a = self.a[j * n + k];
-                self.amat[j * n + k] = a * c;
-                cj += a * s * self.phid[k] * self.phid[k];
+            let (sj, cj) = (self.sin[j], self.cos[j]);
+            let row = &self.a[j * n..(j + 1) * n];
+            let out = &mut self.amat[j * n..(j + 1) * n];
+            let (mut sc, mut ss) = (0.0, 0.0);
+            for ((((o, &a), &ck), &sk), &w) in out
+                .iter_mut()
+                .zip(row)
+                .zip(&self.cos)
+                .zip(&self.sin)
+                .zip(&self.work)
+            {
+                *o = a * (cj * ck + sj * sk);
+                sc += a * ck * w;
+                ss += a * sk * w;
             }
-            self.cvec[j] = cj;
+            self.cvec[j] = sj * sc - cj * ss;
         }
     }
 
