@@ -7,6 +7,7 @@
 #[derive(Clone, Debug, PartialEq)]
 pub struct Params {
     /// Number of spring-damper elements (SDE); n + 1 rigid elements. MODEL.md §1. Default 5.
+    /// Valid: 1..=`N_MAX` (100); the Jacobian costs O(n³) per evaluation.
     pub n: usize,
     /// Free length, m. Default 5 mm (§4 of the paper).
     pub l: f64,
