@@ -21,8 +21,16 @@
 //! 3. x_E = (b_E + J_EQ x_Q + J_Eθ x_θ + J_Eω x_ω)/c.
 //!
 //! J_QQ is dense (every cell current depends on every cell voltage through the node
-//! solve): each column is one tridiagonal solve (electrical.rs). J_ωQ = M̂⁻¹ diag(∂τ/∂Q),
-//! J_ωθ, J_ωω come from mechanics_jacobian.rs. Nothing here allocates.
+//! solve): each column is one tridiagonal solve (electrical.rs), O(n²) in all.
+//!
+//! The mechanical blocks are all M̂⁻¹ times something: J_ωQ = M̂⁻¹ diag(∂τ/∂Q),
+//! J_ωθ = M̂⁻¹X_θ, J_ωω = M̂⁻¹X_ω (mechanics_jacobian.rs). The solver's path never forms
+//! them: `jacobian` keeps ∂τ/∂Q, X_θ, X_ω and M̂ (O(n², no solves), and step 2 is
+//! multiplied through by M̂:
+//!   (c M̂ − X_ω − X_θ/c) x_ω = M̂ b_ω + diag(∂τ/∂Q) x_Q + X_θ b_θ/c
+//! — the (M̂ + γhC + γ²h²K)-type matrix of SOLVER-NOTES, one n×n LU per `factorize`.
+//! `dense_jacobian` forms the explicit blocks by solves (O(n³)) for tests and importers.
+//! Nothing here allocates.
 
 use super::linalg::{lu_factor, lu_solve};
 use super::system::{Actuator, ENERGIES};
@@ -61,18 +69,16 @@ impl Actuator {
             let omega = &y[2 * n..3 * n];
             for i in 0..n {
                 let d = theta[i] - self.theta0;
-                self.col2[i] = self.dm[i] - self.dk[i] * d - self.beta * self.dk[i] * omega[i];
+                self.dtau[i] = self.dm[i] - self.dk[i] * d - self.beta * self.dk[i] * omega[i];
             }
-            self.chain
-                .inverse_mass_scaled(&self.col2, &mut self.jmq, &mut self.col);
-            self.chain.acceleration_jacobian(
+            // O(n²): the blocks premultiplied by M̂ (no solves); see the module doc.
+            self.chain.premultiplied_jacobian(
                 &self.k,
                 &self.c,
                 self.f_tip,
-                &mut self.jmt,
-                &mut self.jmw,
-                &mut self.bmat,
-                &mut self.col,
+                &mut self.xt,
+                &mut self.xw,
+                &mut self.mhat,
             );
         }
         self.energy_jacobian(y);
@@ -153,7 +159,8 @@ impl Actuator {
                 self.w2[i * n + m] = if self.massless {
                     id - self.jmt[i * n + m]
                 } else {
-                    id - self.jmw[i * n + m] - self.jmt[i * n + m] / c
+                    // M̂ (cI − J_ωω − J_ωθ/c) = c M̂ − X_ω − X_θ/c.
+                    c * self.mhat[i * n + m] - self.xw[i * n + m] - self.xt[i * n + m] / c
                 };
             }
         }
@@ -175,15 +182,17 @@ impl Actuator {
         lu_solve(&self.w1, &self.piv1, n, &mut self.x[..n]);
         // 2. Mechanical block through the n×n Schur complement.
         for i in 0..n {
-            let mut s = if self.massless {
-                b[n + i]
+            let mut s = 0.0;
+            if self.massless {
+                s += b[n + i];
+                for m in 0..n {
+                    s += self.jmq[i * n + m] * self.x[m];
+                }
             } else {
-                b[2 * n + i]
-            };
-            for m in 0..n {
-                s += self.jmq[i * n + m] * self.x[m];
-                if !self.massless {
-                    s += self.jmt[i * n + m] * b[n + m] / c;
+                // M̂ times (b_ω + J_ωQ x_Q + J_ωθ b_θ/c) = M̂ b_ω + ∂τ/∂Q x_Q + X_θ b_θ/c.
+                s += self.dtau[i] * self.x[i];
+                for m in 0..n {
+                    s += self.mhat[i * n + m] * b[2 * n + m] + self.xt[i * n + m] * b[n + m] / c;
                 }
             }
             self.col[i] = s;
@@ -269,6 +278,21 @@ impl Actuator {
         let dim = self.dim;
         let nc = self.ncol();
         self.jacobian_impl(t, y);
+        if !self.massless && self.mass_ok {
+            // The explicit blocks J_ωQ = M̂⁻¹ diag(∂τ/∂Q), J_ωθ, J_ωθ̇ by solves (O(n³)):
+            // only here; the solver's path uses the premultiplied form.
+            self.chain
+                .inverse_mass_scaled(&self.dtau, &mut self.jmq, &mut self.col);
+            self.chain.acceleration_jacobian(
+                &self.k,
+                &self.c,
+                self.f_tip,
+                &mut self.jmt,
+                &mut self.jmw,
+                &mut self.bmat,
+                &mut self.col,
+            );
+        }
         if jac.nrows() != dim || jac.ncols() != dim {
             *jac = nalgebra::DMatrix::zeros(dim, dim);
         }
