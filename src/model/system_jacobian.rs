@@ -25,7 +25,7 @@
 //!
 //! The mechanical blocks are all M̂⁻¹ times something: J_ωQ = M̂⁻¹ diag(∂τ/∂Q),
 //! J_ωθ = M̂⁻¹X_θ, J_ωω = M̂⁻¹X_ω (mechanics_jacobian.rs). The solver's path never forms
-//! them: `jacobian` keeps ∂τ/∂Q, X_θ, X_ω and M̂ (O(n², no solves), and step 2 is
+//! them: `jacobian` keeps ∂τ/∂Q, X_θ, X_ω and M̂ (O(n²), no solves), and step 2 is
 //! multiplied through by M̂:
 //!   (c M̂ − X_ω − X_θ/c) x_ω = M̂ b_ω + diag(∂τ/∂Q) x_Q + X_θ b_θ/c
 //! — the (M̂ + γhC + γ²h²K)-type matrix of SOLVER-NOTES, one n×n LU per `factorize`.
