@@ -41,7 +41,9 @@ fn free_run(
 
 #[test]
 fn undamped_free_motion_conserves_energy() {
-    for n in [3, 5] {
+    // θ_i = 0.3 excites every mode, and undamped the highest (≈ 0.2–2 kHz) must be
+    // resolved: rtol 1e-8 (measured drift ≈ 2e-9) keeps the debug-build test short.
+    for (n, t_end) in [(3, 2.0), (5, 0.5)] {
         let p = Params {
             n,
             zeta: 0.0,
@@ -51,7 +53,7 @@ fn undamped_free_motion_conserves_energy() {
         let mut worst = 0.0f64;
         let mut max_kin = 0.0f64;
         // 2 s ≈ 21 periods of the first mode.
-        free_run(p, 0.3, 1e-10, 0.01, 2.0, |t, o| {
+        free_run(p, 0.3, 1e-8, 0.01, t_end, |t, o| {
             let e = o.e_kin + o.e_pot;
             if t == 0.0 {
                 e0 = e;
