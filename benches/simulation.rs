@@ -9,15 +9,18 @@
 //! accepted steps, rejected steps, RHS evaluations, Jacobian evaluations, LU
 //! factorizations. Counts are exact; times vary with the machine's load.
 //!
+//! A second table breaks the cost of one step down into its calls (RHS, Jacobian,
+//! factorization, solve); `-- costs` prints it alone.
+//!
 //! `cargo bench --bench simulation -- work-precision` prints the work-precision table of
 //! Rodas4 on the default experiment (n = 5): error against an rtol = 1e-12 run, sampled
 //! every 0.1 s, relative to each output's range, versus work.
 
 use std::time::Instant;
 
-use trilayer_fmu::model::{Outputs, Params};
+use trilayer_fmu::model::{Actuator, Input, Outputs, Params};
 use trilayer_fmu::simulation::Simulation;
-use trilayer_fmu::solver::Stats;
+use trilayer_fmu::solver::{OdeSystem, Stats};
 use trilayer_fmu::variables::InputVar;
 
 const T_END: f64 = 20.0;
@@ -169,11 +172,77 @@ fn work_precision() {
     }
 }
 
+/// Seconds per call of `f`, over enough calls to take ~50 ms.
+fn per_call(mut f: impl FnMut()) -> f64 {
+    let mut reps = 16usize;
+    loop {
+        let t0 = Instant::now();
+        for _ in 0..reps {
+            f();
+        }
+        let dt = t0.elapsed().as_secs_f64();
+        if dt > 0.05 {
+            return dt / reps as f64;
+        }
+        reps *= 4;
+    }
+}
+
+/// Cost of each OdeSystem call at a state of the default experiment (t = 2.5 s), and
+/// what a step of Rodas4 (6 RHS, 1 Jacobian, 1 LU, 6 solves) costs from them.
+fn costs() {
+    println!("Cost per call at the state of the default experiment at t = 2.5 s (µs)");
+    println!("| n | dim | RHS | Jacobian | factorize | solve | step from parts | measured step |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for n in [3, 5, 10, 20, 50] {
+        let params = Params {
+            n,
+            ..Params::default()
+        };
+        let mut sim = Simulation::new(params.clone(), 1e-6, 0.0).expect("valid");
+        sim.set_input(InputVar::U, 1.1);
+        sim.do_step(2.5).expect("runs");
+        let y = sim.state_vector().to_vec();
+        let mut act = Actuator::new(params).expect("valid");
+        act.set_input(Input {
+            t0: 2.5,
+            u: 1.1,
+            ..Default::default()
+        });
+        let dim = act.dim();
+        let mut f = vec![0.0; dim];
+        let mut b = vec![0.0; dim];
+        let rhs = per_call(|| act.rhs(2.5, &y, &mut f));
+        let jac = per_call(|| act.jacobian(2.5, &y));
+        let lu = per_call(|| {
+            act.factorize(1e4);
+        });
+        let solve = per_call(|| {
+            b.copy_from_slice(&f);
+            act.solve(&mut b)
+        });
+        let (wall, st) = median_time(n, Mode::HalfPeriods);
+        println!(
+            "| {n} | {dim} | {:.2} | {:.2} | {:.2} | {:.2} | {:.1} | {:.1} |",
+            rhs * 1e6,
+            jac * 1e6,
+            lu * 1e6,
+            solve * 1e6,
+            (6.0 * rhs + jac + lu + 6.0 * solve) * 1e6,
+            wall / (st.steps + st.rejected) as f64 * 1e6
+        );
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     if args.iter().any(|a| a == "work-precision") {
         work_precision();
+    } else if args.iter().any(|a| a == "costs") {
+        costs();
     } else {
         table();
+        println!();
+        costs();
     }
 }

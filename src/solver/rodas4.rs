@@ -99,6 +99,36 @@ enum Failure {
 }
 
 /// The Rodas4 integrator: state, controller and all workspace (allocated in `new`).
+///
+/// # Why Rodas4: work-precision on our model
+///
+/// Default experiment (n = 5, ±1.1 V square wave at 0.1 Hz from +1.1 V, 20 s), sampled
+/// every 0.1 s; error = max over the samples and over 12 outputs (i, θ_tip, x/y_tip, Q,
+/// W_in, W_joule, E_el, W_act, E_kin, E_pot, W_damp) of |x − x_ref| / range(x_ref), with
+/// x_ref from an rtol = 1e-12 run. Measured with
+/// `cargo bench --bench simulation -- work-precision` (wall times on the shared 2-core
+/// machine, ±50 %; the counts are exact):
+///
+/// | rtol  | error   | error(i) | error(θ_tip) | steps | rejected | RHS    | LU    | wall ms |
+/// |-------|---------|----------|--------------|-------|----------|--------|-------|---------|
+/// | 1e-4  | 5.4e-5  | 7.0e-6   | 1.2e-6       | 455   | 56       | 3014   | 511   | 6.0     |
+/// | 1e-5  | 3.5e-6  | 3.2e-7   | 8.8e-8       | 765   | 93       | 5059   | 858   | 9.7     |
+/// | 1e-6  | 3.0e-7  | 1.1e-7   | 1.4e-8       | 1366  | 116      | 8780   | 1482  | 16.6    |
+/// | 1e-7  | 7.9e-8  | 1.1e-8   | 1.4e-9       | 2516  | 146      | 15830  | 2662  | 29.9    |
+/// | 1e-8  | 3.9e-9  | 1.5e-9   | 1.8e-10      | 4882  | 174      | 30166  | 5056  | 56.0    |
+/// | 1e-9  | 4.5e-10 | 1.0e-10  | 1.3e-11      | 9979  | 175      | 60753  | 10154 | 112.9   |
+/// | 1e-10 | 8.2e-11 | 8.2e-12  | 2.6e-12      | 19902 | 236      | 120596 | 20138 | 223.8   |
+///
+/// The error stays below rtol at every tolerance (the requirement Rodas4 was chosen for
+/// in SOLVER-NOTES.md) and falls by ~10 per decade of rtol for ~1.9× the work — the
+/// h ∝ tol^(1/4) of an error-per-step control on the 3rd-order embedded estimate. Steps
+/// at rtol 1e-6 (1366 at 0.1 s communication steps, 1254 with one advance per half
+/// period) are close to scipy Radau's 956 on the same model (SOLVER-NOTES). About 10 %
+/// of the attempts are rejected, mostly where a cell crosses the C_V clamp at
+/// |u| = 0.25 V (a jump of dQ/du, MODEL.md §2): their number grows with n.
+/// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented: see the
+/// cost table of `cargo bench --bench simulation` for what it could save (the Jacobian's
+/// share of a step is ~25 % at n = 5 and ~55 % at n = 50).
 #[derive(Clone, Debug)]
 pub struct Rodas4 {
     dim: usize,
