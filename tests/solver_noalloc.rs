@@ -5,7 +5,10 @@ use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
 use nalgebra::DMatrix;
+use trilayer_fmu::model::Params;
+use trilayer_fmu::simulation::Simulation;
 use trilayer_fmu::solver::{DenseSystem, Rodas4, Tolerances};
+use trilayer_fmu::variables::InputVar;
 
 struct Counting;
 
@@ -81,4 +84,32 @@ fn advance_to_allocates_nothing_after_set_up() {
         s.stats()
     );
     assert_eq!(allocations, 0);
+}
+
+#[test]
+fn do_step_of_the_trilayer_allocates_nothing() {
+    // The 1 kHz control loop case: Simulation::do_step with input changes, on the real
+    // model (Actuator's structured linear algebra) — after the first steps.
+    for n in [1, 5, 20] {
+        let params = Params {
+            n,
+            ..Params::default()
+        };
+        let mut sim = Simulation::new(params, 1e-6, 0.0).unwrap();
+        sim.set_input(InputVar::U, 1.1);
+        sim.do_step(0.01).unwrap();
+        COUNT.with(|c| c.set(0));
+        COUNTING.with(|c| c.set(true));
+        let mut ok = true;
+        for k in 0..400 {
+            let u = if (k / 100) % 2 == 0 { 1.1 } else { -1.1 };
+            sim.set_input(InputVar::U, u);
+            sim.set_input_derivative(InputVar::FTipY, 1e-6);
+            ok &= sim.do_step(0.001).is_ok();
+        }
+        COUNTING.with(|c| c.set(false));
+        let allocations = COUNT.with(|c| c.get());
+        assert!(ok);
+        assert_eq!(allocations, 0, "n = {n}");
+    }
 }
