@@ -126,9 +126,15 @@ enum Failure {
 /// period) are close to scipy Radau's 956 on the same model (SOLVER-NOTES). About 10 %
 /// of the attempts are rejected, mostly where a cell crosses the C_V clamp at
 /// |u| = 0.25 V (a jump of dQ/du, MODEL.md §2): their number grows with n.
-/// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented: see the
-/// cost table of `cargo bench --bench simulation` for what it could save (the Jacobian's
-/// share of a step is ~25 % at n = 5 and ~55 % at n = 50).
+///
+/// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented. What it
+/// could save is bounded by the Jacobian's share of a step (`cargo bench --bench
+/// simulation -- costs`: 4.7 of 17 µs at n = 5, 0.61 of 1.05 ms at n = 50), against the
+/// 2.5× steps at 5× the error SOLVER-NOTES measured for it on a problem of our shape. And
+/// in an FMU the kept Jacobian lives in the model, outside `IntegratorState`: for a
+/// restored run to continue bit for bit, a W-method would have to take a fresh Jacobian
+/// at every `do_step` — which, at one solver step per 0.01 s communication step, is at
+/// every step. Rodas4 evaluates it at every step by construction and needs no such rule.
 #[derive(Clone, Debug)]
 pub struct Rodas4 {
     dim: usize,
