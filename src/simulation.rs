@@ -233,9 +233,11 @@ impl Simulation {
             f_tip: [self.inputs[1], self.inputs[2]],
             df_tip: [self.slopes[1], self.slopes[2]],
         });
-        let result = self
-            .solver
-            .advance_to(&mut self.actuator, t_end, self.max_steps);
+        let mut sys = Driven {
+            actuator: &mut self.actuator,
+            ramped: self.slopes.iter().any(|s| *s != 0.0),
+        };
+        let result = self.solver.advance_to(&mut sys, t_end, self.max_steps);
         // The inputs now hold their values at the time reached (t_end, or the last
         // accepted time on failure); the ramp is over either way.
         let reached = self.solver.t();
@@ -362,6 +364,41 @@ impl Simulation {
         // collected: the stored flags are the truth.
         s.pending = flags >> 4 & 0xf;
         Ok(s)
+    }
+}
+
+/// The actuator as the integrator sees it during one `do_step`. The model is autonomous
+/// but for the input ramp, so with held inputs ∂f/∂t is exactly zero and its evaluation
+/// (a full model evaluation, 7.5 % of the default run's instructions) is skipped. The
+/// model's own ∂f/∂t is then ±0 in every component, which adds nothing: the results are
+/// bit-identical either way.
+struct Driven<'a> {
+    actuator: &'a mut Actuator,
+    ramped: bool,
+}
+
+impl OdeSystem for Driven<'_> {
+    fn dim(&self) -> usize {
+        self.actuator.dim()
+    }
+    fn rhs(&mut self, t: f64, y: &[f64], f: &mut [f64]) {
+        self.actuator.rhs(t, y, f);
+    }
+    fn time_derivative(&mut self, t: f64, y: &[f64], dfdt: &mut [f64]) {
+        if self.ramped {
+            self.actuator.time_derivative(t, y, dfdt);
+        } else {
+            dfdt.fill(0.0);
+        }
+    }
+    fn jacobian(&mut self, t: f64, y: &[f64]) {
+        self.actuator.jacobian(t, y);
+    }
+    fn factorize(&mut self, c: f64) -> bool {
+        self.actuator.factorize(c)
+    }
+    fn solve(&mut self, b: &mut [f64]) {
+        self.actuator.solve(b);
     }
 }
 

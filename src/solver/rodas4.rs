@@ -525,9 +525,13 @@ impl Rodas4 {
         let n = self.dim;
         let t = self.t;
         let stage_time = |alpha: f64| (t + alpha * h).min(t_end);
-        let (y, f0, dfdt) = (&self.y[..], &self.f0[..], &self.dfdt[..]);
-        let (ys, fs) = (&mut self.y_stage[..], &mut self.f_stage[..]);
+        // Slices of exactly n elements, so that the loops below run without bounds checks.
+        let (y, f0, dfdt) = (&self.y[..n], &self.f0[..n], &self.dfdt[..n]);
+        let (ys, fs) = (&mut self.y_stage[..n], &mut self.f_stage[..n]);
         let [k1, k2, k3, k4, k5, k6] = &mut self.k;
+        let (k1, k2, k3) = (&mut k1[..n], &mut k2[..n], &mut k3[..n]);
+        let (k4, k5, k6) = (&mut k4[..n], &mut k5[..n], &mut k6[..n]);
+        let (y_new, atol) = (&mut self.y_new[..n], &self.tol.atol[..n]);
         let (c21, c31, c32) = (C21 / h, C31 / h, C32 / h);
         let (c41, c42, c43) = (C41 / h, C42 / h, C43 / h);
         let (c51, c52, c53, c54) = (C51 / h, C52 / h, C53 / h, C54 / h);
@@ -590,11 +594,12 @@ impl Rodas4 {
         // New solution and the weighted RMS norm of the error estimate.
         let mut sum = 0.0;
         let mut finite = true;
+        let rtol = self.tol.rtol;
         for i in 0..n {
             let yn = ys[i] + k6[i];
-            self.y_new[i] = yn;
+            y_new[i] = yn;
             finite &= yn.is_finite();
-            let sk = (self.tol.atol[i] + self.tol.rtol * y[i].abs().max(yn.abs())).max(1e-300);
+            let sk = (atol[i] + rtol * y[i].abs().max(yn.abs())).max(1e-300);
             sum += (k6[i] / sk).powi(2);
         }
         let err = (sum / n.max(1) as f64).sqrt();
