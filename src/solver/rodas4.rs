@@ -99,6 +99,42 @@ enum Failure {
 }
 
 /// The Rodas4 integrator: state, controller and all workspace (allocated in `new`).
+///
+/// # Why Rodas4: work-precision on our model
+///
+/// Default experiment (n = 5, ±1.1 V square wave at 0.1 Hz from +1.1 V, 20 s), sampled
+/// every 0.1 s; error = max over the samples and over 12 outputs (i, θ_tip, x/y_tip, Q,
+/// W_in, W_joule, E_el, W_act, E_kin, E_pot, W_damp) of |x − x_ref| / range(x_ref), with
+/// x_ref from an rtol = 1e-12 run. Measured with
+/// `cargo bench --bench simulation -- work-precision` (wall times on the shared 2-core
+/// machine, ±50 %; the counts are exact):
+///
+/// | rtol  | error   | error(i) | error(θ_tip) | steps | rejected | RHS    | LU    | wall ms |
+/// |-------|---------|----------|--------------|-------|----------|--------|-------|---------|
+/// | 1e-4  | 5.4e-5  | 7.0e-6   | 1.2e-6       | 455   | 56       | 3014   | 511   | 6.0     |
+/// | 1e-5  | 3.5e-6  | 3.2e-7   | 8.8e-8       | 765   | 93       | 5059   | 858   | 9.7     |
+/// | 1e-6  | 3.0e-7  | 1.1e-7   | 1.4e-8       | 1366  | 116      | 8780   | 1482  | 16.6    |
+/// | 1e-7  | 7.9e-8  | 1.1e-8   | 1.4e-9       | 2516  | 146      | 15830  | 2662  | 29.9    |
+/// | 1e-8  | 3.9e-9  | 1.5e-9   | 1.8e-10      | 4882  | 174      | 30166  | 5056  | 56.0    |
+/// | 1e-9  | 4.5e-10 | 1.0e-10  | 1.3e-11      | 9979  | 175      | 60753  | 10154 | 112.9   |
+/// | 1e-10 | 8.2e-11 | 8.2e-12  | 2.6e-12      | 19902 | 236      | 120596 | 20138 | 223.8   |
+///
+/// The error stays below rtol at every tolerance (the requirement Rodas4 was chosen for
+/// in SOLVER-NOTES.md) and falls by ~10 per decade of rtol for ~1.9× the work — the
+/// h ∝ tol^(1/4) of an error-per-step control on the 3rd-order embedded estimate. Steps
+/// at rtol 1e-6 (1366 at 0.1 s communication steps, 1254 with one advance per half
+/// period) are close to scipy Radau's 956 on the same model (SOLVER-NOTES). About 10 %
+/// of the attempts are rejected, mostly where a cell crosses the C_V clamp at
+/// |u| = 0.25 V (a jump of dQ/du, MODEL.md §2): their number grows with n.
+///
+/// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented. What it
+/// could save is bounded by the Jacobian's share of a step (`cargo bench --bench
+/// simulation -- costs`: 4.7 of 17 µs at n = 5, 0.61 of 1.05 ms at n = 50), against the
+/// 2.5× steps at 5× the error SOLVER-NOTES measured for it on a problem of our shape. And
+/// in an FMU the kept Jacobian lives in the model, outside `IntegratorState`: for a
+/// restored run to continue bit for bit, a W-method would have to take a fresh Jacobian
+/// at every `do_step` — which, at one solver step per 0.01 s communication step, is at
+/// every step. Rodas4 evaluates it at every step by construction and needs no such rule.
 #[derive(Clone, Debug)]
 pub struct Rodas4 {
     dim: usize,
@@ -489,9 +525,13 @@ impl Rodas4 {
         let n = self.dim;
         let t = self.t;
         let stage_time = |alpha: f64| (t + alpha * h).min(t_end);
-        let (y, f0, dfdt) = (&self.y[..], &self.f0[..], &self.dfdt[..]);
-        let (ys, fs) = (&mut self.y_stage[..], &mut self.f_stage[..]);
+        // Slices of exactly n elements, so that the loops below run without bounds checks.
+        let (y, f0, dfdt) = (&self.y[..n], &self.f0[..n], &self.dfdt[..n]);
+        let (ys, fs) = (&mut self.y_stage[..n], &mut self.f_stage[..n]);
         let [k1, k2, k3, k4, k5, k6] = &mut self.k;
+        let (k1, k2, k3) = (&mut k1[..n], &mut k2[..n], &mut k3[..n]);
+        let (k4, k5, k6) = (&mut k4[..n], &mut k5[..n], &mut k6[..n]);
+        let (y_new, atol) = (&mut self.y_new[..n], &self.tol.atol[..n]);
         let (c21, c31, c32) = (C21 / h, C31 / h, C32 / h);
         let (c41, c42, c43) = (C41 / h, C42 / h, C43 / h);
         let (c51, c52, c53, c54) = (C51 / h, C52 / h, C53 / h, C54 / h);
@@ -554,11 +594,12 @@ impl Rodas4 {
         // New solution and the weighted RMS norm of the error estimate.
         let mut sum = 0.0;
         let mut finite = true;
+        let rtol = self.tol.rtol;
         for i in 0..n {
             let yn = ys[i] + k6[i];
-            self.y_new[i] = yn;
+            y_new[i] = yn;
             finite &= yn.is_finite();
-            let sk = (self.tol.atol[i] + self.tol.rtol * y[i].abs().max(yn.abs())).max(1e-300);
+            let sk = (atol[i] + rtol * y[i].abs().max(yn.abs())).max(1e-300);
             sum += (k6[i] / sk).powi(2);
         }
         let err = (sum / n.max(1) as f64).sqrt();
