@@ -58,10 +58,14 @@ const SAFETY: f64 = 0.9;
 /// Limits of the step-size ratio h_new/h (RADAU5 ~[0.2, 8]; SUNDIALS ~[0.1?, 10]).
 const RATIO_MIN: f64 = 0.2;
 const RATIO_MAX: f64 = 6.0;
-/// Keep h when the proposed ratio lies in this band (RADAU5's [1.0, 1.2]): no gain worth a
-/// different step size.
+/// Keep h when the proposed ratio lies in [KEEP_LO, KEEP_HI]. RADAU5 keeps h for ratios in
+/// [1.0, 1.2] so that its factorization can be reused; Rodas4 takes a fresh Jacobian, and
+/// so a fresh factorization, at every step, and the band only costs steps: measured on
+/// the default experiment, [1.0, 1.2] took 5 % more steps at rtol 1e-6 (1366 vs 1293)
+/// and 11 % at 1e-10 (19902 vs 17937) for the same error. Hence the band is empty; a
+/// method that reuses its factorization (a W-method) would set KEEP_HI = 1.2.
 const KEEP_LO: f64 = 1.0;
-const KEEP_HI: f64 = 1.2;
+const KEEP_HI: f64 = 1.0;
 /// Shrink factor after a singular iteration matrix or non-finite stage values.
 const SHRINK_ON_FAILURE: f64 = 0.25;
 /// Consecutive rejections before giving up.
@@ -111,25 +115,26 @@ enum Failure {
 ///
 /// | rtol  | error   | error(i) | error(θ_tip) | steps | rejected | RHS    | LU    | wall ms |
 /// |-------|---------|----------|--------------|-------|----------|--------|-------|---------|
-/// | 1e-4  | 5.4e-5  | 7.0e-6   | 1.2e-6       | 455   | 56       | 3014   | 511   | 6.0     |
-/// | 1e-5  | 3.5e-6  | 3.2e-7   | 8.8e-8       | 765   | 93       | 5059   | 858   | 9.7     |
-/// | 1e-6  | 3.0e-7  | 1.1e-7   | 1.4e-8       | 1366  | 116      | 8780   | 1482  | 16.6    |
-/// | 1e-7  | 7.9e-8  | 1.1e-8   | 1.4e-9       | 2516  | 146      | 15830  | 2662  | 29.9    |
-/// | 1e-8  | 3.9e-9  | 1.5e-9   | 1.8e-10      | 4882  | 174      | 30166  | 5056  | 56.0    |
-/// | 1e-9  | 4.5e-10 | 1.0e-10  | 1.3e-11      | 9979  | 175      | 60753  | 10154 | 112.9   |
-/// | 1e-10 | 8.2e-11 | 8.2e-12  | 2.6e-12      | 19902 | 236      | 120596 | 20138 | 223.8   |
+/// | 1e-4  | 4.8e-5  | 1.4e-6   | 1.1e-6       | 451   | 55       | 2985   | 506   | 3.7     |
+/// | 1e-5  | 6.2e-6  | 8.7e-7   | 1.3e-7       | 739   | 102      | 4948   | 841   | 9.9     |
+/// | 1e-6  | 3.6e-7  | 6.0e-8   | 7.1e-9       | 1293  | 127      | 8397   | 1420  | 17.8    |
+/// | 1e-7  | 3.9e-8  | 9.9e-9   | 1.1e-9       | 2340  | 155      | 14819  | 2495  | 33.3    |
+/// | 1e-8  | 2.7e-9  | 1.1e-9   | 1.4e-10      | 4440  | 164      | 27464  | 4604  | 65.7    |
+/// | 1e-9  | 5.4e-10 | 1.6e-10  | 1.9e-11      | 9003  | 209      | 55067  | 9212  | 131.8   |
+/// | 1e-10 | 1.7e-11 | 4.3e-12  | 5.3e-13      | 17937 | 242      | 108836 | 18179 | 284.4   |
 ///
 /// The error stays below rtol at every tolerance (the requirement Rodas4 was chosen for
 /// in SOLVER-NOTES.md) and falls by ~10 per decade of rtol for ~1.9× the work — the
 /// h ∝ tol^(1/4) of an error-per-step control on the 3rd-order embedded estimate. Steps
-/// at rtol 1e-6 (1366 at 0.1 s communication steps, 1254 with one advance per half
-/// period) are close to scipy Radau's 956 on the same model (SOLVER-NOTES). About 10 %
+/// at rtol 1e-6 (1293 at 0.1 s communication steps) are close to scipy Radau's 956 on the
+/// same model (SOLVER-NOTES). Wall times: machine load average ≈ 6 on 2 cores. About 10 %
 /// of the attempts are rejected, mostly where a cell crosses the C_V clamp at
 /// |u| = 0.25 V (a jump of dQ/du, MODEL.md §2): their number grows with n.
 ///
 /// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented. What it
 /// could save is bounded by the Jacobian's share of a step (`cargo bench --bench
-/// simulation -- costs`: 4.7 of 17 µs at n = 5, 0.61 of 1.05 ms at n = 50), against the
+/// simulation -- costs`, after the model's O(n²) Jacobian: 2.0 of 13 µs at n = 5, 0.28 of
+/// 0.99 ms at n = 50), against the
 /// 2.5× steps at 5× the error SOLVER-NOTES measured for it on a problem of our shape. And
 /// in an FMU the kept Jacobian lives in the model, outside `IntegratorState`: for a
 /// restored run to continue bit for bit, a W-method would have to take a fresh Jacobian
