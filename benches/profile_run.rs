@@ -1,34 +1,43 @@
 //! Profiling driver (not a benchmark table): the default experiment, n from the first
-//! argument (default 5), repeated `reps` times (second argument, default 50), one
-//! communication step of 0.01 s as an importer would. Run under perf or callgrind:
-//! `cargo bench --bench profile_run --no-run` then `perf record <binary> 5 50`.
+//! argument (default 5), repeated `reps` times (second argument, default 50). The third
+//! argument picks the mode: `comm` (default; 2000 communication steps of 0.01 s, as an
+//! importer would) or `half` (one `do_step` per half period, as the `4 steps` row of the
+//! simulation bench). Run under callgrind (instruction counts do not depend on the load):
+//! `cargo bench --bench profile_run --no-run`, then
+//! `valgrind --tool=callgrind <binary> 5 1 half`.
 
 use trilayer_fmu::model::Params;
 use trilayer_fmu::simulation::Simulation;
 use trilayer_fmu::variables::InputVar;
 
+fn square(t: f64) -> f64 {
+    if (t / 5.0 + 1e-9).floor() as i64 % 2 == 0 {
+        1.1
+    } else {
+        -1.1
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let n: usize = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(5);
     let reps: usize = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(50);
+    let half = args.get(3).is_some_and(|a| a == "half");
     let mut acc = 0.0;
+    let mut stats = None;
     for _ in 0..reps {
         let params = Params {
             n,
             ..Params::default()
         };
         let mut sim = Simulation::new(params, 1e-6, 0.0).expect("valid defaults");
-        for k in 0..2000 {
-            let t = k as f64 * 0.01;
-            let u = if (t / 5.0 + 1e-9).floor() as i64 % 2 == 0 {
-                1.1
-            } else {
-                -1.1
-            };
-            sim.set_input(InputVar::U, u);
-            sim.do_step(0.01).expect("runs");
+        let (steps, h) = if half { (4, 5.0) } else { (2000, 0.01) };
+        for k in 0..steps {
+            sim.set_input(InputVar::U, square(k as f64 * h));
+            sim.do_step(h).expect("runs");
         }
         acc += sim.outputs().theta_tip;
+        stats = Some(sim.stats());
     }
-    println!("{acc}");
+    println!("{acc:.17e} {stats:?}");
 }

@@ -82,6 +82,12 @@ pub struct Actuator {
     pub(super) g_tip: Vec<f64>,
     /// Whether the mass matrix factorized at the last `evaluate`.
     pub(super) mass_ok: bool,
+    /// Key of the last `evaluate` (see `evaluate`): the bits of U, F_tip and the
+    /// non-energy states it was computed from, and the clamp events it raised.
+    pub(super) cache_valid: bool,
+    pub(super) cache_input: [u64; 3],
+    pub(super) cache_y: Vec<f64>,
+    pub(super) cache_events: ClampEvents,
     // --- Jacobian blocks and factorizations (see system_jacobian.rs) ---
     pub(super) jqq: Vec<f64>,
     pub(super) jmq: Vec<f64>,
@@ -186,6 +192,10 @@ impl Actuator {
             thdd: z.clone(),
             g_tip: z.clone(),
             mass_ok: false,
+            cache_valid: false,
+            cache_input: [0; 3],
+            cache_y: vec![0.0; dim - ENERGIES],
+            cache_events: ClampEvents::default(),
             jqq: nn.clone(),
             jmq: nn.clone(),
             jmt: nn.clone(),
@@ -282,16 +292,39 @@ impl Actuator {
     }
 
     /// Evaluates everything the right-hand side, the Jacobian and the outputs need at (t, y).
+    ///
+    /// The workspace is a pure function of U(t), F_tip(t) and the non-energy states (the
+    /// energies are quadratures, read by nobody here). Rodas4 asks for f, ∂f/∂t and J at the
+    /// same step start, and a communication step starts where the outputs were just
+    /// evaluated: when those values are bit-identical to the last evaluation's, its
+    /// workspace is still the answer and is reused. A hit skips recomputing identical
+    /// values and nothing else, so results (and restored runs) are bit-for-bit the same.
     pub(super) fn evaluate(&mut self, t: f64, y: &[f64]) {
         let n = self.n;
         let (u_in, f_tip) = self.input.at(t);
+        let key = [u_in.to_bits(), f_tip[0].to_bits(), f_tip[1].to_bits()];
+        let ys = &y[..self.dim - ENERGIES];
+        if self.cache_valid
+            && key == self.cache_input
+            && ys
+                .iter()
+                .zip(&self.cache_y)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        {
+            self.events.merge(self.cache_events);
+            return;
+        }
+        self.cache_valid = true;
+        self.cache_input = key;
+        self.cache_y.copy_from_slice(ys);
         self.u_in = u_in;
         self.f_tip = f_tip;
         let q = &y[..n];
         self.line.eval(&self.laws, q, u_in);
+        let mut events = ClampEvents::default();
         for i in 0..n {
             let u = self.line.u[i];
-            self.events.merge(self.laws.events_at(u));
+            events.merge(self.laws.events_at(u));
             let lv = &self.line.lv[i];
             let du = self.line.du_dq[i];
             // k_i = EI(u_i)/(L/n); EI is linear in E_P.
@@ -332,6 +365,8 @@ impl Actuator {
                 self.thdd.iter_mut().for_each(|v| *v = f64::NAN);
             }
         }
+        self.cache_events = events;
+        self.events.merge(events);
     }
 
     /// The energy integrands of MODEL.md §6 at the last `evaluate`, in state order.
@@ -433,8 +468,10 @@ impl Actuator {
         &self.line
     }
 
-    /// The chain (tests: mass matrix, Coriolis terms).
+    /// The chain (tests: mass matrix, Coriolis terms). The caller may reconfigure it, so
+    /// the next `evaluate` recomputes everything.
     pub fn chain_mut(&mut self) -> &mut Chain {
+        self.cache_valid = false;
         &mut self.chain
     }
 
