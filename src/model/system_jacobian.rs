@@ -32,7 +32,7 @@
 //! `dense_jacobian` forms the explicit blocks by solves (O(n³)) for tests and importers.
 //! Nothing here allocates.
 
-use super::linalg::{lu_factor, lu_solve};
+use super::linalg::{dot, lu_factor, lu_solve};
 use super::system::{Actuator, ENERGIES};
 
 impl Actuator {
@@ -152,16 +152,32 @@ impl Actuator {
         if !(c.is_finite() && c != 0.0) {
             return false;
         }
+        let nn = n * n;
+        let (w1, jqq) = (&mut self.w1[..nn], &self.jqq[..nn]);
+        for (w, j) in w1.iter_mut().zip(jqq) {
+            *w = -j;
+        }
+        let w2 = &mut self.w2[..nn];
+        if self.massless {
+            for (w, j) in w2.iter_mut().zip(&self.jmt[..nn]) {
+                *w = -j;
+            }
+        } else {
+            // M̂ (cI − J_ωω − J_ωθ/c) = c M̂ − X_ω − X_θ/c.
+            let inv_c = 1.0 / c;
+            for (((w, m), xw), xt) in w2
+                .iter_mut()
+                .zip(&self.mhat[..nn])
+                .zip(&self.xw[..nn])
+                .zip(&self.xt[..nn])
+            {
+                *w = c * m - xw - xt * inv_c;
+            }
+        }
         for i in 0..n {
-            for m in 0..n {
-                let id = if i == m { c } else { 0.0 };
-                self.w1[i * n + m] = id - self.jqq[i * n + m];
-                self.w2[i * n + m] = if self.massless {
-                    id - self.jmt[i * n + m]
-                } else {
-                    // M̂ (cI − J_ωω − J_ωθ/c) = c M̂ − X_ω − X_θ/c.
-                    c * self.mhat[i * n + m] - self.xw[i * n + m] - self.xt[i * n + m] / c
-                };
+            w1[i * n + i] += c;
+            if self.massless {
+                w2[i * n + i] += c;
             }
         }
         if !lu_factor(&mut self.w1, &mut self.piv1, n)
@@ -181,21 +197,26 @@ impl Actuator {
         self.x[..n].copy_from_slice(&b[..n]);
         lu_solve(&self.w1, &self.piv1, n, &mut self.x[..n]);
         // 2. Mechanical block through the n×n Schur complement.
-        for i in 0..n {
-            let mut s = 0.0;
-            if self.massless {
-                s += b[n + i];
-                for m in 0..n {
-                    s += self.jmq[i * n + m] * self.x[m];
-                }
-            } else {
-                // M̂ times (b_ω + J_ωQ x_Q + J_ωθ b_θ/c) = M̂ b_ω + ∂τ/∂Q x_Q + X_θ b_θ/c.
-                s += self.dtau[i] * self.x[i];
-                for m in 0..n {
-                    s += self.mhat[i * n + m] * b[2 * n + m] + self.xt[i * n + m] * b[n + m] / c;
-                }
+        if self.massless {
+            for i in 0..n {
+                // J_θQ is diagonal (each rate depends on its own cell only).
+                self.col[i] = b[n + i] + self.jmq[i * n + i] * self.x[i];
             }
-            self.col[i] = s;
+        } else {
+            // M̂ times (b_ω + J_ωQ x_Q + J_ωθ b_θ/c) = M̂ b_ω + ∂τ/∂Q x_Q + X_θ b_θ/c.
+            // b_θ/c goes to x[n..2n] (overwritten by x_θ below).
+            let (xq, rest) = self.x.split_at_mut(n);
+            let bt = &mut rest[..n];
+            for (v, bv) in bt.iter_mut().zip(&b[n..2 * n]) {
+                *v = bv / c;
+            }
+            let bw = &b[2 * n..3 * n];
+            for i in 0..n {
+                let row = i * n..(i + 1) * n;
+                self.col[i] = self.dtau[i] * xq[i]
+                    + dot(&self.mhat[row.clone()], bw)
+                    + dot(&self.xt[row], bt);
+            }
         }
         lu_solve(&self.w2, &self.piv2, n, &mut self.col);
         if self.massless {
@@ -208,10 +229,7 @@ impl Actuator {
         }
         // 3. Energies: pure quadratures, substitution.
         for r in 0..ENERGIES {
-            let mut s = b[nc + r];
-            for (jv, xv) in self.je[r * nc..(r + 1) * nc].iter().zip(&self.x) {
-                s += jv * xv;
-            }
+            let s = b[nc + r] + dot(&self.je[r * nc..(r + 1) * nc], &self.x[..nc]);
             b[nc + r] = s / c;
         }
         b[..nc].copy_from_slice(&self.x);
