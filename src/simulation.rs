@@ -400,6 +400,9 @@ impl OdeSystem for Driven<'_> {
     fn solve(&mut self, b: &mut [f64]) {
         self.actuator.solve(b);
     }
+    fn kink_fraction(&self, y0: &[f64], y1: &[f64]) -> Option<f64> {
+        self.actuator.kink_fraction(y0, y1)
+    }
 }
 
 fn put_u64(out: &mut Vec<u8>, v: u64) {

@@ -166,6 +166,24 @@ impl Line {
         true
     }
 
+    /// The smallest s ∈ (0, 1) at which a charge q0 + s (q1 − q0) of some cell crosses
+    /// ±q_first or ±q_last, where C_V reaches its clamps and dQ/du jumps.
+    pub fn kink_fraction(&self, q0: &[f64], q1: &[f64]) -> Option<f64> {
+        let mut best: Option<f64> = None;
+        let (a, b) = (self.q_first, self.q_last);
+        for (&x0, &x1) in q0.iter().zip(q1) {
+            for c in [-b, -a, a, b] {
+                if (x0 < c) != (x1 < c) && x0 != c {
+                    let s = (c - x0) / (x1 - x0);
+                    if s > 0.0 && s < 1.0 && best.is_none_or(|m| s < m) {
+                        best = Some(s);
+                    }
+                }
+            }
+        }
+        best
+    }
+
     /// Whether the inversion uses the verified two-step Newton path (see `fast`).
     pub fn fast_inversion(&self) -> bool {
         self.fast

@@ -513,4 +513,10 @@ impl OdeSystem for Actuator {
     fn solve(&mut self, b: &mut [f64]) {
         self.solve_impl(b);
     }
+
+    /// The C_V clamp (MODEL.md §2): dQ/du jumps where a cell's |Q| passes the charge at the
+    /// window ends; Q is a state, so the crossing on the straight path is linear in s.
+    fn kink_fraction(&self, y0: &[f64], y1: &[f64]) -> Option<f64> {
+        self.line.kink_fraction(&y0[..self.n], &y1[..self.n])
+    }
 }

@@ -38,6 +38,13 @@ pub trait OdeSystem {
     fn factorize(&mut self, c: f64) -> bool;
     /// `b ← W⁻¹ b` with the last successful factorization.
     fn solve(&mut self, b: &mut [f64]);
+    /// The smallest fraction s ∈ (0, 1) of the straight path from `y0` to `y1` at which
+    /// ∂f/∂y jumps (a kink of f, e.g. a clamped law reaching its clamp), if any. After a
+    /// rejected step the integrator then ends the next attempt just past the kink, where
+    /// the Jacobian of the step start holds for almost the whole step. Default: none.
+    fn kink_fraction(&self, _y0: &[f64], _y1: &[f64]) -> Option<f64> {
+        None
+    }
 }
 
 /// Counters of the work done, for benchmarks and the FMU's solver log.

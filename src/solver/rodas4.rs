@@ -66,6 +66,15 @@ const RATIO_MAX: f64 = 6.0;
 /// method that reuses its factorization (a W-method) would set KEEP_HI = 1.2.
 const KEEP_LO: f64 = 1.0;
 const KEEP_HI: f64 = 1.0;
+/// A step predicted to cross a kink of f (`OdeSystem::kink_fraction`) at the fraction s
+/// of the path y → y + h f(y) is cut to h·s·KINK_PAST: it ends just past the kink, so the
+/// Jacobian of its start holds for almost all of it, and the next step starts on the far
+/// side. The same after a rejected attempt that crossed one unpredicted. Measured on the
+/// default experiment (n = 5 / 20 / 50, 4 do_steps): attempts 1292 / 1698 / 2018 without,
+/// 1175 / 1226 / 1193 with; KINK_PAST = 1.01–1.08 all within 10 % of that.
+const KINK_PAST: f64 = 1.05;
+/// Kinks closer to the step start than this fraction are stepped over (no sliver steps).
+const KINK_MIN_FRACTION: f64 = 1e-3;
 /// Shrink factor after a singular iteration matrix or non-finite stage values.
 const SHRINK_ON_FAILURE: f64 = 0.25;
 /// Consecutive rejections before giving up.
@@ -297,6 +306,8 @@ impl Rodas4 {
         let mut fact_c = f64::NAN; // c of the factorization held by the system
         let mut attempts = 0u64;
         let mut rejections = 0u32;
+        // A step from the current start was already cut at a kink (see `kink_fraction`).
+        let mut kink_tried = false;
 
         while self.t < t_end {
             if attempts >= max_steps {
@@ -324,13 +335,26 @@ impl Rodas4 {
             // split a remainder below 2h evenly instead of leaving a sliver.
             let remaining = t_end - self.t;
             let h_proposed = self.ctl.h;
-            let (h, last) = if remaining <= STRETCH * h_proposed {
+            let (mut h, mut last) = if remaining <= STRETCH * h_proposed {
                 (remaining, true)
             } else if remaining < 2.0 * h_proposed {
                 (0.5 * remaining, false)
             } else {
                 (h_proposed, false)
             };
+            if !kink_tried {
+                // Predict the path with the step-start slope (y_stage is free until attempt).
+                for ((ys, y), f) in self.y_stage.iter_mut().zip(&self.y).zip(&self.f0) {
+                    *ys = y + h * f;
+                }
+                if let Some(s) = sys.kink_fraction(&self.y, &self.y_stage) {
+                    if s >= KINK_MIN_FRACTION && s * KINK_PAST < 1.0 {
+                        h *= s * KINK_PAST;
+                        last = false;
+                        kink_tried = true;
+                    }
+                }
+            }
             if !last && h <= 4.0 * f64::EPSILON * self.t.abs().max(f64::MIN_POSITIVE) {
                 self.ctl = accepted_ctl;
                 return Err(SolverError::StepSizeTooSmall { time: self.t, h });
@@ -344,15 +368,24 @@ impl Rodas4 {
                     accepted_ctl = self.ctl;
                     start_valid = false;
                     rejections = 0;
+                    kink_tried = false;
                 }
                 other => {
                     self.stats.rejected += 1;
                     rejections += 1;
                     let (ratio, last_failure) = match other {
-                        Ok(err) => (
-                            1.0 / (err.powf(0.25) / SAFETY).clamp(1.0 / RATIO_MAX, 1.0 / RATIO_MIN),
-                            None,
-                        ),
+                        Ok(err) => {
+                            let mut ratio = 1.0
+                                / (err.powf(0.25) / SAFETY).clamp(1.0 / RATIO_MAX, 1.0 / RATIO_MIN);
+                            // A kink the prediction missed: end the retry just past it.
+                            if !kink_tried {
+                                if let Some(s) = sys.kink_fraction(&self.y, &self.y_new) {
+                                    kink_tried = true;
+                                    ratio = (s * KINK_PAST).max(RATIO_MIN.min(ratio));
+                                }
+                            }
+                            (ratio, None)
+                        }
                         Err(f) => (SHRINK_ON_FAILURE, Some(f)),
                     };
                     // Never grow right after a rejection (ratio < 1 here for err > 1).
