@@ -135,7 +135,11 @@ fn reference_compare_trajectories() {
         }
         let o = sim.outputs();
         let el = o.w_in - o.w_joule - o.e_el;
-        assert!(el.abs() <= 1e-7 * o.w_in.abs().max(1e-12), "{}: {el}", e.name);
+        assert!(
+            el.abs() <= 1e-7 * o.w_in.abs().max(1e-12),
+            "{}: {el}",
+            e.name
+        );
         std::fs::write(dir.join(format!("{}.csv", e.name)), csv).expect("write csv");
     }
 }
