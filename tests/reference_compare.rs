@@ -67,6 +67,15 @@ fn experiments() -> Vec<Experiment> {
             h: 0.01,
             steps: 100,
         },
+        Experiment {
+            // beyond the fitted ranges: u reaches +3.3 V and −1.54 V (σ, E_P and C_V clamped)
+            name: "clamped_n1",
+            params: base(1),
+            f_tip: [0.0, 0.0],
+            inputs: &[(0.0, 6.0), (0.8, -6.0)],
+            h: 0.02,
+            steps: 100,
+        },
     ]
 }
 

@@ -37,6 +37,9 @@ EXPERIMENTS = {
     "tipforce_n2": (RefParams(n=2), (0.0, -1e-6), [(0.0, 0.0)], 0.005, 100),
     "massless_n3": (RefParams(n=3, massless=True, zeta=0.39), (0.0, 0.0), [(0.0, 1.1)], 0.01, 100),
     "curved_n3": (RefParams(n=3, kappa0=100.0), (0.0, 2e-7), [(0.0, -1.1), (0.5, 1.1)], 0.01, 100),
+    # beyond the fitted ranges: u reaches +3.3 V and −1.54 V, so σ and E_P are clamped at
+    # |u| = 1.5 V on both sides and C_V at the 3.3 V window
+    "clamped_n1": (RefParams(n=1), (0.0, 0.0), [(0.0, 6.0), (0.8, -6.0)], 0.02, 100),
 }
 
 # agreement required, as a fraction of each output's range over the run (both sides

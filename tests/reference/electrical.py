@@ -90,7 +90,8 @@ def cell_voltage(p, Q):
         if np.all(conv):
             break
     res = np.abs(cell_Q(p, u) - q)
-    if not np.all((res <= 1e-14 * q) | (q >= q_end)):
+    # the C_V polynomial cancels (alternating coefficients ~1e8): allow rounding of ~1e-12
+    if not np.all((res <= 1e-12 * q) | (q >= q_end)):
         raise RuntimeError(f"secant-law inversion did not converge: Q={Q!r} u={u!r}")
     u = np.where(q >= q_end, q / C_end, u)  # beyond the window the law is constant: linear
     return np.sign(Q) * u
