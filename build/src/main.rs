@@ -1,5 +1,44 @@
-//! `cargo fmu <command>`: package, demo, test, bench, codegen.
-fn main() {
-    eprintln!("usage: cargo fmu <package|demo|test|bench|codegen [--check]>");
-    std::process::exit(2);
+//! `cargo fmu <command>` (alias in .cargo/config.toml): package, demo, test, bench, codegen.
+
+use std::process::ExitCode;
+
+use fmu_build::commands;
+
+const USAGE: &str = "usage: cargo fmu <command>
+
+commands:
+  demo              package, run the default experiment through FMPy, write out/demo/
+  test              every check: fmt, clippy, cargo tests, codegen --check, package,
+                    the FMPy/libcosim tests, the examples (creates .venv on first use)
+  package           build target/fmu/TrilayerActuator.fmu and validate it with FMPy
+  codegen [--check] write (or check) modelDescription/modelDescription.xml and the
+                    README's variable table from src/variables.rs
+  bench             cargo bench --bench simulation and the Python benchmarks";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    let result = match args.as_slice() {
+        ["codegen"] => commands::codegen(false),
+        ["codegen", "--check"] => commands::codegen(true),
+        ["package"] => commands::package::package().map(|_| ()),
+        ["demo"] => commands::demo(),
+        ["test"] => commands::test::test(),
+        ["bench"] => commands::bench(),
+        ["help" | "--help" | "-h"] => {
+            println!("{USAGE}");
+            Ok(())
+        }
+        _ => {
+            eprintln!("{USAGE}");
+            return ExitCode::from(2);
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("\nerror: {e}");
+            ExitCode::FAILURE
+        }
+    }
 }

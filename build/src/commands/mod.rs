@@ -1,0 +1,130 @@
+//! The subcommands of `cargo fmu`.
+
+pub mod package;
+pub mod test;
+
+use std::path::Path;
+
+use crate::process::{banner, cargo, run};
+use crate::{model_description, read_text, readme, repo_root, venv, write_file, Error, Result};
+
+/// A short diff-ish description of how `old` differs from `new`: the first differing lines.
+pub fn first_difference(old: &str, new: &str) -> String {
+    let (a, b): (Vec<&str>, Vec<&str>) = (old.lines().collect(), new.lines().collect());
+    let mut out = String::new();
+    let mut shown = 0;
+    for k in 0..a.len().max(b.len()) {
+        let (x, y) = (a.get(k), b.get(k));
+        if x != y {
+            if let Some(x) = x {
+                out.push_str(&format!("    line {}: - {x}\n", k + 1));
+            }
+            if let Some(y) = y {
+                out.push_str(&format!("    line {}: + {y}\n", k + 1));
+            }
+            shown += 1;
+            if shown == 5 {
+                out.push_str("    ...\n");
+                break;
+            }
+        }
+    }
+    if out.is_empty() && old != new {
+        out.push_str("    (line endings or final newline differ)\n");
+    }
+    out
+}
+
+/// The generated files: (path relative to the root, expected contents).
+pub fn generated_files() -> Result<Vec<(&'static str, String)>> {
+    let root = repo_root();
+    let readme_text = read_text(&root.join(readme::PATH))?;
+    let readme_new = readme::with_table(&readme_text).ok_or_else(|| {
+        Error::Check(format!(
+            "README.md has no {} ... {} markers for the variable table",
+            readme::BEGIN,
+            readme::END
+        ))
+    })?;
+    Ok(vec![
+        (model_description::PATH, model_description::generate()),
+        (readme::PATH, readme_new),
+    ])
+}
+
+/// `cargo fmu codegen [--check]`.
+pub fn codegen(check: bool) -> Result<()> {
+    let root = repo_root();
+    let mut stale = Vec::new();
+    for (rel, want) in generated_files()? {
+        let path = root.join(rel);
+        let have = std::fs::read_to_string(&path).unwrap_or_default();
+        if have == want {
+            eprintln!("    {rel}: up to date");
+        } else if check {
+            stale.push(format!(
+                "{rel} differs from what src/variables.rs gives:\n{}",
+                { first_difference(&have, &want) }
+            ));
+        } else {
+            write_file(&path, &want)?;
+            eprintln!("    {rel}: written");
+        }
+    }
+    if stale.is_empty() {
+        Ok(())
+    } else {
+        Err(Error::Check(format!(
+            "{}    run `cargo fmu codegen` and commit the result",
+            stale.join("")
+        )))
+    }
+}
+
+/// `cargo fmu demo`: package, then run the default experiment through FMPy.
+pub fn demo() -> Result<()> {
+    let fmu = package::package()?;
+    let out = repo_root().join("out").join("demo");
+    banner("running the default experiment through FMPy (build/py/demo.py)");
+    run(venv::python()
+        .arg(repo_root().join("build/py/demo.py"))
+        .arg("--fmu")
+        .arg(&fmu)
+        .arg("--out")
+        .arg(&out))
+}
+
+/// `cargo fmu bench`: the Rust benchmark of the solver helper and any Python benchmarks.
+pub fn bench() -> Result<()> {
+    let root = repo_root();
+    if root.join("benches/simulation.rs").exists() {
+        banner("cargo bench --bench simulation");
+        run(cargo().args(["bench", "--bench", "simulation"]))?;
+    } else {
+        eprintln!("    benches/simulation.rs does not exist yet: no Rust benchmark to run");
+    }
+    let py_benches = python_files(&root.join("benches"));
+    if py_benches.is_empty() {
+        eprintln!("    no Python benchmarks (benches/*.py)");
+        return Ok(());
+    }
+    let fmu = package::package()?;
+    for b in py_benches {
+        banner(&format!("Python benchmark {}", b.display()));
+        run(venv::python().arg(&b).env("TRILAYER_FMU", &fmu))?;
+    }
+    Ok(())
+}
+
+/// The `*.py` files of a directory, sorted (none if it does not exist).
+pub fn python_files(dir: &Path) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(dir)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "py"))
+                .collect()
+        })
+        .unwrap_or_default();
+    v.sort();
+    v
+}

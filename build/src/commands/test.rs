@@ -1,0 +1,138 @@
+//! `cargo fmu test`: every check, in order, stopping at the first failure.
+//!
+//! 1. `cargo fmt --all -- --check` (when rustfmt is installed)
+//! 2. `cargo clippy --workspace --all-targets -- -D warnings` (when clippy is installed)
+//! 3. `cargo test --release --workspace` (release: the physics tests integrate stiff
+//!    systems, and the release build is shared with `package`)
+//! 4. `codegen --check`
+//! 5. `package` (ends with FMPy's validation)
+//! 6. pytest tests/fmpy (FMPy, the compliance-checker loop, libcosimpy)
+//! 7. `examples/run_all.py --quick` and pytest tests/examples, when they exist
+
+use std::path::Path;
+use std::time::Instant;
+
+use super::{codegen, package};
+use crate::process::{available, banner, cargo, code, run, status};
+use crate::{repo_root, venv, Error, Result};
+
+/// pytest's exit code when it collected no tests.
+const PYTEST_NO_TESTS: i32 = 5;
+
+fn pytest(dir: &Path, fmu: &Path, required: bool) -> Result<()> {
+    let mut c = venv::python();
+    c.args(["-m", "pytest", "-ra", "-p", "no:cacheprovider"])
+        .arg(dir)
+        .env("TRILAYER_FMU", fmu);
+    let st = status(&mut c)?;
+    match st.code() {
+        Some(0) => Ok(()),
+        Some(PYTEST_NO_TESTS) if !required => {
+            eprintln!("    pytest collected no tests in {}", dir.display());
+            Ok(())
+        }
+        Some(PYTEST_NO_TESTS) => Err(Error::Check(format!(
+            "pytest collected no tests in {} (it must hold tests)",
+            dir.display()
+        ))),
+        _ => Err(Error::Command {
+            what: format!("pytest {}", dir.display()),
+            detail: format!("exit status {}", code(st)),
+        }),
+    }
+}
+
+type Step<'a> = (&'static str, Box<dyn FnOnce() -> Result<()> + 'a>);
+
+pub fn test() -> Result<()> {
+    let root = repo_root();
+    let started = Instant::now();
+    let fmu = package::fmu_path();
+    let fmpy_dir = root.join("tests/fmpy");
+    let run_all = root.join("examples/run_all.py");
+    let examples_tests = root.join("tests/examples");
+    let has = |tool: &str| available("cargo", &[tool, "--version"]);
+    let mut steps: Vec<Step> = Vec::new();
+
+    if has("fmt") {
+        steps.push((
+            "cargo fmt --check",
+            Box::new(|| run(cargo().args(["fmt", "--all", "--", "--check"]))),
+        ));
+    } else {
+        eprintln!("    rustfmt is not installed: skipping the format check");
+    }
+    if has("clippy") {
+        steps.push((
+            "cargo clippy",
+            Box::new(|| {
+                run(cargo().args([
+                    "clippy",
+                    "--workspace",
+                    "--all-targets",
+                    "--",
+                    "-D",
+                    "warnings",
+                ]))
+            }),
+        ));
+    } else {
+        eprintln!("    clippy is not installed: skipping the lint step");
+    }
+    steps.push((
+        "cargo test",
+        Box::new(|| run(cargo().args(["test", "--release", "--workspace"]))),
+    ));
+    steps.push(("codegen --check", Box::new(|| codegen(true))));
+    steps.push(("package", Box::new(|| package::package().map(|_| ()))));
+    steps.push((
+        "pytest tests/fmpy",
+        Box::new(|| pytest(&fmpy_dir, &fmu, true)),
+    ));
+    if run_all.exists() {
+        steps.push((
+            "examples/run_all.py --quick",
+            Box::new(|| {
+                run(venv::python()
+                    .arg(&run_all)
+                    .arg("--quick")
+                    .env("TRILAYER_FMU", &fmu))
+            }),
+        ));
+    } else {
+        eprintln!("    examples/run_all.py does not exist yet: no examples to run");
+    }
+    if examples_tests.is_dir() {
+        steps.push((
+            "pytest tests/examples (sweep smoke test)",
+            Box::new(|| pytest(&examples_tests, &fmu, false)),
+        ));
+    } else {
+        eprintln!("    tests/examples/ does not exist yet: no sweep smoke test to run");
+    }
+
+    let mut times = Vec::new();
+    for (name, step) in steps {
+        banner(&format!("test step: {name}"));
+        let t0 = Instant::now();
+        let r = step();
+        times.push((name, t0.elapsed().as_secs_f64()));
+        if let Err(e) = r {
+            report(&times);
+            return Err(Error::Check(format!("test step `{name}` failed: {e}")));
+        }
+    }
+    report(&times);
+    eprintln!(
+        "\nall test steps passed in {:.0} s",
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+fn report(times: &[(&str, f64)]) {
+    eprintln!("\nstep times:");
+    for (name, t) in times {
+        eprintln!("    {t:7.1} s  {name}");
+    }
+}

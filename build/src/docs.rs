@@ -1,0 +1,155 @@
+//! documentation/index.html of the FMU: what the model is, its equations in brief, every
+//! variable and parameter (from the table), and the default experiment with its plot.
+
+use trilayer_fmu::variables::{self, Causality, Start, VarType, Variable};
+
+use crate::experiment::{DefaultExperiment, REFERENCE_ENTRY};
+use crate::log_categories::LOG_CATEGORIES;
+use crate::model_description::fmt_real;
+
+/// The plot of the default experiment, next to index.html in the FMU.
+pub const PLOT_ENTRY: &str = "documentation/default_experiment.png";
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+fn start(v: &Variable) -> String {
+    match v.start {
+        Some(Start::Real(x)) => fmt_real(x),
+        Some(Start::Integer(i)) => i.to_string(),
+        Some(Start::Boolean(b)) => b.to_string(),
+        None => "(calculated)".into(),
+    }
+}
+
+fn table(title: &str, vars: &[&Variable]) -> String {
+    let mut s = format!(
+        "<h3>{title}</h3>\n<table>\n<tr><th>vr</th><th>name</th><th>type</th><th>unit</th>\
+         <th>start</th><th>min</th><th>max</th><th>description</th></tr>\n"
+    );
+    for v in vars {
+        let ty = match v.ty {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+        };
+        let opt = |x: Option<f64>| x.map(fmt_real).unwrap_or_default();
+        s.push_str(&format!(
+            "<tr><td>{}</td><td><code>{}</code></td><td>{ty}</td><td>{}</td><td>{}</td>\
+             <td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            v.vr,
+            esc(&v.name),
+            esc(v.unit.unwrap_or("")),
+            start(v),
+            opt(v.min),
+            opt(v.max),
+            esc(&v.description)
+        ));
+    }
+    s.push_str("</table>\n");
+    s
+}
+
+const STYLE: &str = "body{font-family:sans-serif;max-width:60em;margin:2em auto;line-height:1.4}\
+table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #ccc;padding:2px 6px;\
+text-align:left}code{background:#f4f4f4}pre{background:#f4f4f4;padding:0.5em}";
+
+/// The whole page.
+pub fn index_html(e: &DefaultExperiment, guid: &str, version: &str) -> String {
+    let vars = variables::variables();
+    let of =
+        |c: Causality| -> Vec<&Variable> { vars.iter().filter(|v| v.causality == c).collect() };
+    let mut s = String::new();
+    s.push_str(&format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\
+         <title>TrilayerActuator FMU</title><style>{STYLE}</style></head><body>\n"
+    ));
+    s.push_str(&format!(
+        "<h1>TrilayerActuator</h1>\n<p>FMI 2.0 Co-Simulation FMU, version {version}, \
+         GUID <code>{guid}</code>.</p>\n"
+    ));
+    s.push_str(
+        "<h2>What it is</h2>\n<p>A dynamic model of an ultrathin conducting-polymer trilayer \
+actuator: two PEDOT electrodes around a solid polymer electrolyte (NBR/PEO), clamped at one \
+end, after Nguyen et al., <i>Non-linear dynamic modeling of ultrathin conducting polymer \
+actuators including inertial effects</i>. The terminal voltage <code>U</code> charges the \
+electrodes; the charge swells one electrode and shrinks the other, and the beam bends. \
+Inputs: the voltage and an optional tip force. Outputs: the current, the tip angle and \
+position, the bending strain, the local voltage and the beam shape at eleven stations, and \
+the complete energy budget. The integrator is an adaptive stiff Rosenbrock method inside \
+each communication step; the FMU can interpolate inputs, save and restore its state \
+(also serialized) and be reset.</p>\n",
+    );
+    s.push_str(
+        "<h2>Equations in brief</h2>\n<ul>\n\
+<li><b>Electrical</b>: the beam is cut into n segments; each is a cell of capacitance \
+C<sub>i</sub>(u) = C<sub>V</sub>(u)&middot;b&middot;h<sub>P</sub>&middot;(L/n)/2 behind the \
+ionic resistance R<sub>S,i</sub> = h<sub>S</sub>/(&sigma;<sub>S</sub>&middot;b&middot;L/n); the \
+cells hang on an RC transmission line whose rail resistances follow the electronic \
+conductivities &sigma;<sub>top</sub>(u), &sigma;<sub>bot</sub>(&minus;u). \
+dQ<sub>i</sub>/dt = (v<sub>i</sub> &minus; u<sub>i</sub>)/R<sub>S,i</sub>, with \
+Q<sub>i</sub> = C<sub>i</sub>(u<sub>i</sub>)&middot;u<sub>i</sub> and the node voltages \
+v<sub>i</sub> from Kirchhoff's current law (tridiagonal).</li>\n\
+<li><b>Coupling</b>: actuation moment M<sub>i</sub> = &alpha;&middot;E<sub>P</sub>(u<sub>i</sub>)\
+&middot;(h<sub>S</sub> + h<sub>P</sub>)&middot;Q<sub>i</sub>/(2L/n); the mechanics does not act \
+back on the electrical side.</li>\n\
+<li><b>Mechanical</b>: n + 1 rigid bars joined by n spring-dampers of stiffness \
+k<sub>i</sub> = EI(u<sub>i</sub>)/(L/n) (trilayer bending stiffness) and damping \
+c<sub>i</sub> = &beta;k<sub>i</sub>, &beta; = 2&zeta;/&omega;<sub>1</sub>; Lagrange's equations \
+M&#770;(&theta;)&theta;&#776; + e(&theta;,&theta;&#775;) + C&theta;&#775; + K(&theta; &minus; \
+&theta;<sup>0</sup>) = M + J<sub>tip</sub><sup>T</sup>F<sub>tip</sub>, large rotations \
+included. With <code>massless = true</code> the inertia is dropped.</li>\n\
+<li><b>Material laws</b> (fitted polynomials, parameters <code>c_sigma_top</code>, \
+<code>c_sigma_bot</code>, <code>c_C_V</code>, <code>c_E_P</code>): evaluated with their \
+argument clamped to the fitted range; leaving it is logged once per run as a warning.</li>\n\
+<li><b>Energies</b> (zero at the start): W_in = W_joule + E_el and W_act + W_ext = E_kin + \
+E_pot + W_damp &minus; W_mod hold to solver accuracy.</li>\n</ul>\n",
+    );
+    s.push_str("<h2>Variables and parameters</h2>\n");
+    s.push_str(
+        "<p>Structured names; value reference = position. Inputs are held over a \
+communication step, or ramped when the importer sets input derivatives of order 1.</p>\n",
+    );
+    s.push_str(&table("Inputs", &of(Causality::Input)));
+    s.push_str(&table("Outputs", &of(Causality::Output)));
+    s.push_str(&table("Parameters", &of(Causality::Parameter)));
+    s.push_str(&table(
+        "Calculated parameters (at initialization, u = 0)",
+        &of(Causality::CalculatedParameter),
+    ));
+    s.push_str(&format!(
+        "<h2>Default experiment</h2>\n<p>{} s to {} s, communication step {} s, relative \
+tolerance {}. The drive: a &plusmn;{} V square wave at {} Hz (starting at +{} V), the \
+paper's experiment. The reference result, computed by the model's safe core with the \
+same communication points and the input held over each step, is in \
+<code>{REFERENCE_ENTRY}</code> (column <code>U</code> is the input held during the step \
+that ended at that time).</p>\n<p><img src=\"default_experiment.png\" \
+alt=\"Default experiment: voltage, current, tip angle and energies\" width=\"800\"></p>\n",
+        fmt_real(e.start_time),
+        fmt_real(e.stop_time),
+        fmt_real(e.step_size),
+        fmt_real(e.tolerance),
+        fmt_real(e.amplitude),
+        fmt_real(e.frequency),
+        fmt_real(e.amplitude),
+    ));
+    s.push_str(
+        "<h2>Use from Python (FMPy)</h2>\n<pre>import numpy as np\n\
+from fmpy import simulate_fmu\n\
+t = np.arange(0, 20.01, 0.01)\n\
+u = np.where((t // 5) % 2 == 0, 1.1, -1.1)\n\
+signals = np.array(list(zip(t, u)), dtype=[('time', float), ('U', float)])\n\
+res = simulate_fmu('TrilayerActuator.fmu', stop_time=20, output_interval=0.01, input=signals)\n\
+print(res['theta_tip'].min(), res['theta_tip'].max())</pre>\n",
+    );
+    s.push_str("<h2>Log categories</h2>\n<ul>\n");
+    for (name, d) in LOG_CATEGORIES {
+        s.push_str(&format!("<li><code>{name}</code>: {}</li>\n", esc(d)));
+    }
+    s.push_str("</ul>\n</body></html>\n");
+    s
+}

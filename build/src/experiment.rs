@@ -1,0 +1,183 @@
+//! The default experiment and its reference result.
+//!
+//! The default experiment is the paper's drive: a ±1.1 V square wave at 0.1 Hz (starting
+//! at +1.1 V), 0 to 20 s, output (= communication) interval 0.01 s, tolerance 1e-6.
+//!
+//! The reference result is computed here by the safe core, `trilayer_fmu::simulation::
+//! Simulation`, driven exactly as FMPy's `simulate_fmu` drives the FMU (FMI-NOTES d.2):
+//! communication points `t_k = start + k·interval` (computed like FMPy, in f64), step size
+//! `t_{k+1} − t_k`, the input set at `t_k` and held over the step (sample-and-hold), outputs
+//! read at `t_{k+1}`. So the FMU run by FMPy with the same input table must give the same
+//! numbers (tests/fmpy/test_reference.py compares them).
+
+use trilayer_fmu::model::Params;
+use trilayer_fmu::simulation::{SimError, Simulation};
+use trilayer_fmu::variables::{self, Causality, InputVar, Slot};
+
+/// `<DefaultExperiment>` plus the drive that makes it an experiment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefaultExperiment {
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step_size: f64,
+    pub tolerance: f64,
+    /// Square-wave amplitude, V.
+    pub amplitude: f64,
+    /// Square-wave frequency, Hz.
+    pub frequency: f64,
+}
+
+pub const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
+    start_time: 0.0,
+    stop_time: 20.0,
+    step_size: 0.01,
+    tolerance: 1e-6,
+    amplitude: 1.1,
+    frequency: 0.1,
+};
+
+/// Path of the reference result inside the FMU.
+pub const REFERENCE_ENTRY: &str = "extra/reference/default_experiment.csv";
+
+impl DefaultExperiment {
+    /// The communication points, as FMPy computes them: `start + k·interval`, the last one
+    /// cut to (or equal within `math.isclose`) the stop time.
+    pub fn grid(&self) -> Vec<f64> {
+        let mut t = vec![self.start_time];
+        let mut n: u32 = 0;
+        loop {
+            let time = t[t.len() - 1];
+            if time > self.stop_time || isclose(time, self.stop_time) {
+                return t;
+            }
+            let mut next = self.start_time + f64::from(n + 1) * self.step_size;
+            if next > self.stop_time && !isclose(next, self.stop_time) {
+                next = self.stop_time;
+            }
+            t.push(next);
+            n += 1;
+        }
+    }
+
+    /// The square wave at communication point `k`: +A in the first half period, −A in the
+    /// second. At a switch point (within FMPy's `isclose`) it takes the value after the
+    /// switch, as FMPy does with a repeated time stamp in its input table, whatever the last
+    /// bits of `t_k` are.
+    pub fn square_wave(&self, grid: &[f64], k: usize) -> f64 {
+        let half_period = 0.5 / self.frequency;
+        let phase = ((grid[k] - self.start_time) / half_period + 1e-9).floor() as i64;
+        if phase.rem_euclid(2) == 0 {
+            self.amplitude
+        } else {
+            -self.amplitude
+        }
+    }
+}
+
+/// Python's `math.isclose(a, b)` with its defaults (rel_tol = 1e-9, abs_tol = 0).
+pub fn isclose(a: f64, b: f64) -> bool {
+    a == b || (a - b).abs() <= 1e-9 * a.abs().max(b.abs())
+}
+
+/// A result table: column names and rows, `time` first.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ResultTable {
+    pub columns: Vec<String>,
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl ResultTable {
+    /// CSV with every number in Rust's shortest round-trip exponent form, so that a reader
+    /// (numpy, Python's float) gets the very same f64 back.
+    pub fn to_csv(&self) -> String {
+        let mut s = self.columns.join(",");
+        s.push('\n');
+        for row in &self.rows {
+            let cells: Vec<String> = row.iter().map(|x| format!("{x:e}")).collect();
+            s.push_str(&cells.join(","));
+            s.push('\n');
+        }
+        s
+    }
+
+    pub fn column(&self, name: &str) -> Option<Vec<f64>> {
+        let j = self.columns.iter().position(|c| c == name)?;
+        Some(self.rows.iter().map(|r| r[j]).collect())
+    }
+}
+
+/// Run the default experiment on the safe core. Columns: `time`, `U` (the input held
+/// during the step that ended at this time; at t = start the initial input), then every
+/// output of the variable table in value-reference order.
+pub fn reference_result(e: &DefaultExperiment) -> Result<ResultTable, SimError> {
+    let outputs: Vec<&variables::Variable> = variables::variables()
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    let mut columns = vec!["time".to_string(), "U".to_string()];
+    columns.extend(outputs.iter().map(|v| v.name.clone()));
+
+    let grid = e.grid();
+    let mut sim = Simulation::new(Params::default(), e.tolerance, e.start_time)?;
+    let record = |sim: &Simulation, t: f64, u: f64| -> Vec<f64> {
+        let o = sim.outputs();
+        let mut row = vec![t, u];
+        row.extend(outputs.iter().map(|v| match v.slot {
+            Slot::Output(get) => get(o),
+            _ => f64::NAN,
+        }));
+        row
+    };
+    // Initialization Mode: the input at the start time is set before the first sample.
+    let mut u = e.square_wave(&grid, 0);
+    sim.set_input(InputVar::U, u);
+    let mut rows = vec![record(&sim, grid[0], u)];
+    for k in 0..grid.len() - 1 {
+        u = e.square_wave(&grid, k);
+        sim.set_input(InputVar::U, u);
+        sim.do_step(grid[k + 1] - grid[k])?;
+        rows.push(record(&sim, grid[k + 1], u));
+    }
+    Ok(ResultTable { columns, rows })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_is_fmpy_s() {
+        let g = DEFAULT_EXPERIMENT.grid();
+        assert_eq!(g.len(), 2001);
+        assert_eq!(g[0], 0.0);
+        assert_eq!(g[2000], 20.0);
+        assert_eq!(g[7], 7.0 * 0.01);
+    }
+
+    #[test]
+    fn square_wave_switches_on_the_half_periods() {
+        let e = DEFAULT_EXPERIMENT;
+        let g = e.grid();
+        assert_eq!(e.square_wave(&g, 0), 1.1);
+        assert_eq!(e.square_wave(&g, 499), 1.1);
+        assert_eq!(e.square_wave(&g, 500), -1.1);
+        assert_eq!(e.square_wave(&g, 999), -1.1);
+        assert_eq!(e.square_wave(&g, 1000), 1.1);
+        assert_eq!(e.square_wave(&g, 1500), -1.1);
+    }
+
+    #[test]
+    fn csv_numbers_read_back_exactly() {
+        let t = ResultTable {
+            columns: vec!["time".into(), "x".into()],
+            rows: vec![vec![0.1 + 0.2, -7.4e-3], vec![1e-300, 5.0]],
+        };
+        let csv = t.to_csv();
+        let back: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .flat_map(|l| l.split(',').map(|c| c.parse::<f64>().unwrap()))
+            .collect();
+        assert_eq!(back, vec![0.1 + 0.2, -7.4e-3, 1e-300, 5.0]);
+    }
+}

@@ -1,0 +1,371 @@
+//! modelDescription.xml, generated from the variable table `trilayer_fmu::variables`.
+//!
+//! Element order follows fmi2ModelDescription.xsd (FMI-NOTES item 13): CoSimulation,
+//! UnitDefinitions, LogCategories, DefaultExperiment, ModelVariables, ModelStructure.
+//! The text is a pure function of the table and the constants below, so the committed
+//! file can be drift-checked byte for byte (`cargo fmu codegen --check`,
+//! `build/tests/modeldescription.rs`).
+
+use quick_xml::events::{BytesDecl, BytesText, Event};
+use quick_xml::Writer;
+use trilayer_fmu::variables::{
+    self, Causality, Initial, Start, VarType, Variability, Variable, UNITS,
+};
+
+use crate::experiment::DEFAULT_EXPERIMENT;
+use crate::log_categories::LOG_CATEGORIES;
+use crate::MODEL_IDENTIFIER;
+
+/// Path of the committed file, relative to the repository root.
+pub const PATH: &str = "modelDescription/modelDescription.xml";
+
+/// Fixed so that the file (and the FMU) is reproducible: the date of this interface
+/// revision. Change it together with the interface (the GUID changes by itself).
+pub const GENERATION_DATE_AND_TIME: &str = "2026-12-14T00:00:00Z";
+
+pub const DESCRIPTION: &str = "Ultrathin PEDOT/NBR-PEO/PEDOT conducting-polymer trilayer \
+actuator (after Nguyen et al.): an RC transmission line coupled to a rigid-finite-element \
+beam. Voltage in; current, tip angle, beam shape and the energy budget out.";
+
+pub const AUTHOR: &str = "TrilayerActuator FMU developers";
+
+/// Outputs that are zero at the end of Initialization Mode whatever the knowns are:
+/// the energies are integrals from the start (MODEL.md §6), the cells start uncharged
+/// (§3: Q_i = 0) and the beam starts at rest in its rest shape (§5: θ = θ⁰, θ̇ = 0, so
+/// E_kin = E_pot = 0). They get `dependencies=""` among the InitialUnknowns; every other
+/// initial unknown depends on the parameters (and i, v[k] also on U), so it leaves the
+/// attribute out, which means "depends on all knowns" (inputs and exact parameters).
+pub const ZERO_AT_START: &[&str] = &[
+    "Q", "W_in", "W_joule", "E_el", "W_act", "W_ext", "E_kin", "E_pot", "W_damp", "W_mod",
+];
+
+/// A number as xs:double text: the shortest text that reads back as the same f64.
+pub fn fmt_real(x: f64) -> String {
+    let s = format!("{x:?}");
+    match s.strip_suffix(".0") {
+        Some(int) => int.to_string(),
+        None => s,
+    }
+}
+
+fn causality_str(c: Causality) -> &'static str {
+    match c {
+        Causality::Parameter => "parameter",
+        Causality::CalculatedParameter => "calculatedParameter",
+        Causality::Input => "input",
+        Causality::Output => "output",
+    }
+}
+
+fn variability_str(v: Variability) -> &'static str {
+    match v {
+        Variability::Fixed => "fixed",
+        Variability::Continuous => "continuous",
+    }
+}
+
+fn initial_str(i: Initial) -> &'static str {
+    match i {
+        Initial::Exact => "exact",
+        Initial::Calculated => "calculated",
+    }
+}
+
+/// The 1-based index of a variable in `<ModelVariables>` (value reference = position).
+fn index_of(v: &Variable) -> usize {
+    v.vr as usize + 1
+}
+
+type Attrs = Vec<(&'static str, String)>;
+
+fn empty(w: &mut Writer<Vec<u8>>, name: &str, attrs: &Attrs) -> std::io::Result<()> {
+    w.create_element(name)
+        .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
+        .write_empty()?;
+    Ok(())
+}
+
+fn comment(w: &mut Writer<Vec<u8>>, text: &str) -> std::io::Result<()> {
+    w.write_event(Event::Comment(BytesText::from_escaped(text)))
+}
+
+fn type_element(v: &Variable) -> (&'static str, Attrs) {
+    let mut a: Attrs = Vec::new();
+    let name = match v.ty {
+        VarType::Real => {
+            if let Some(u) = v.unit {
+                a.push(("unit", u.into()));
+            }
+            if let Some(du) = v.display_unit {
+                a.push(("displayUnit", du.into()));
+            }
+            "Real"
+        }
+        VarType::Integer => "Integer",
+        VarType::Boolean => "Boolean",
+    };
+    if let Some(min) = v.min {
+        a.push(("min", number_for(v.ty, min)));
+    }
+    if let Some(max) = v.max {
+        a.push(("max", number_for(v.ty, max)));
+    }
+    if let Some(start) = v.start {
+        let s = match start {
+            Start::Real(x) => fmt_real(x),
+            Start::Integer(i) => i.to_string(),
+            Start::Boolean(b) => b.to_string(),
+        };
+        a.push(("start", s));
+    }
+    (name, a)
+}
+
+/// min/max are f64 in the table; an Integer's must be written as xs:int.
+fn number_for(ty: VarType, x: f64) -> String {
+    match ty {
+        VarType::Integer => format!("{}", x as i64),
+        _ => fmt_real(x),
+    }
+}
+
+fn write_variables(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Result<()> {
+    for v in vars {
+        comment(w, &format!(" index {} ", index_of(v)))?;
+        let mut attrs: Attrs = vec![
+            ("name", v.name.clone()),
+            ("valueReference", v.vr.to_string()),
+            ("description", v.description.clone()),
+            ("causality", causality_str(v.causality).into()),
+            ("variability", variability_str(v.variability).into()),
+        ];
+        if let Some(i) = v.initial {
+            attrs.push(("initial", initial_str(i).into()));
+        }
+        let (ty, ty_attrs) = type_element(v);
+        w.create_element("ScalarVariable")
+            .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
+            .write_inner_content(|w| empty(w, ty, &ty_attrs))?;
+    }
+    Ok(())
+}
+
+/// `dependencies` / `dependenciesKind` of an output at communication points: the inputs
+/// it depends on directly (feed-through), from the table's `depends_on_inputs`.
+fn output_dependencies(v: &Variable, vars: &[Variable]) -> Attrs {
+    let mut idx: Vec<usize> = v
+        .depends_on_inputs
+        .iter()
+        .filter_map(|inp| {
+            vars.iter()
+                .find(|x| matches!(x.slot, variables::Slot::Input(i) if i == *inp))
+                .map(index_of)
+        })
+        .collect();
+    idx.sort_unstable();
+    let deps: Vec<String> = idx.iter().map(usize::to_string).collect();
+    let kinds: Vec<&str> = idx.iter().map(|_| "dependent").collect();
+    vec![
+        ("index", index_of(v).to_string()),
+        ("dependencies", deps.join(" ")),
+        ("dependenciesKind", kinds.join(" ")),
+    ]
+}
+
+fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Result<()> {
+    let outputs: Vec<&Variable> = vars
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .collect();
+    // FMI 2.0 §2.2.8: InitialUnknowns are the outputs with initial approx/calculated and the
+    // calculated parameters (no states in Co-Simulation), each once, sorted by index.
+    let initial: Vec<&Variable> = vars
+        .iter()
+        .filter(|v| {
+            (v.causality == Causality::Output && v.initial != Some(Initial::Exact))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .collect();
+    w.create_element("ModelStructure")
+        .write_inner_content(|w| {
+            if !outputs.is_empty() {
+                w.create_element("Outputs").write_inner_content(|w| {
+                    for v in &outputs {
+                        empty(w, "Unknown", &output_dependencies(v, vars))?;
+                    }
+                    Ok(())
+                })?;
+            }
+            if !initial.is_empty() {
+                w.create_element("InitialUnknowns")
+                    .write_inner_content(|w| {
+                        for v in &initial {
+                            let mut a: Attrs = vec![("index", index_of(v).to_string())];
+                            if ZERO_AT_START.contains(&v.name.as_str()) {
+                                a.push(("dependencies", String::new()));
+                                a.push(("dependenciesKind", String::new()));
+                            }
+                            empty(w, "Unknown", &a)?;
+                        }
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_units(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+    const BASE: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
+    w.create_element("UnitDefinitions")
+        .write_inner_content(|w| {
+            for u in UNITS {
+                w.create_element("Unit")
+                    .with_attribute(("name", u.name))
+                    .write_inner_content(|w| {
+                        let base: Attrs = BASE
+                            .iter()
+                            .zip(u.base)
+                            .filter(|(_, e)| *e != 0)
+                            .map(|(n, e)| (*n, e.to_string()))
+                            .collect();
+                        empty(w, "BaseUnit", &base)?;
+                        for (name, factor) in u.display {
+                            let a: Attrs =
+                                vec![("name", (*name).into()), ("factor", fmt_real(*factor))];
+                            empty(w, "DisplayUnit", &a)?;
+                        }
+                        Ok(())
+                    })?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+    let vars = variables::variables();
+    let version = crate::fmu_version();
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    comment(
+        w,
+        " generated by cargo fmu codegen from src/variables.rs, do not edit ",
+    )?;
+    let root: Attrs = vec![
+        ("fmiVersion", "2.0".into()),
+        ("modelName", MODEL_IDENTIFIER.into()),
+        ("guid", variables::guid()),
+        ("description", DESCRIPTION.into()),
+        ("author", AUTHOR.into()),
+        ("version", version.into()),
+        (
+            "generationTool",
+            format!("fmu-build {}", env!("CARGO_PKG_VERSION")),
+        ),
+        ("generationDateAndTime", GENERATION_DATE_AND_TIME.into()),
+        ("variableNamingConvention", "structured".into()),
+        ("numberOfEventIndicators", "0".into()),
+    ];
+    w.create_element("fmiModelDescription")
+        .with_attributes(root.iter().map(|(k, v)| (*k, v.as_str())))
+        .write_inner_content(|w| {
+            let cs: Attrs = vec![
+                ("modelIdentifier", MODEL_IDENTIFIER.into()),
+                ("canHandleVariableCommunicationStepSize", "true".into()),
+                ("canInterpolateInputs", "true".into()),
+                ("maxOutputDerivativeOrder", "0".into()),
+                ("canGetAndSetFMUstate", "true".into()),
+                ("canSerializeFMUstate", "true".into()),
+                ("canNotUseMemoryManagementFunctions", "true".into()),
+                ("providesDirectionalDerivative", "false".into()),
+            ];
+            empty(w, "CoSimulation", &cs)?;
+            write_units(w)?;
+            w.create_element("LogCategories").write_inner_content(|w| {
+                for (name, description) in LOG_CATEGORIES {
+                    let a: Attrs = vec![
+                        ("name", (*name).into()),
+                        ("description", (*description).into()),
+                    ];
+                    empty(w, "Category", &a)?;
+                }
+                Ok(())
+            })?;
+            let e = DEFAULT_EXPERIMENT;
+            let de: Attrs = vec![
+                ("startTime", fmt_real(e.start_time)),
+                ("stopTime", fmt_real(e.stop_time)),
+                ("tolerance", fmt_real(e.tolerance)),
+                ("stepSize", fmt_real(e.step_size)),
+            ];
+            empty(w, "DefaultExperiment", &de)?;
+            w.create_element("ModelVariables")
+                .write_inner_content(|w| write_variables(w, vars))?;
+            write_model_structure(w, vars)
+        })?;
+    Ok(())
+}
+
+/// The complete text of modelDescription.xml (UTF-8, LF line ends, final newline).
+pub fn generate() -> String {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    // Writing into a Vec cannot fail; an error here would be a bug in the writer.
+    write_document(&mut w).expect("writing XML into memory");
+    let mut text = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
+    text.push('\n');
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reals_read_back_exactly() {
+        for x in [
+            0.0,
+            1.0,
+            -1.5,
+            5e-3,
+            3.6e-10,
+            1e20,
+            57.295_779_513_082_32,
+            0.1 + 0.2,
+        ] {
+            assert_eq!(fmt_real(x).parse::<f64>().unwrap(), x);
+        }
+        assert_eq!(fmt_real(20.0), "20");
+        assert_eq!(fmt_real(1e-6), "1e-6");
+    }
+
+    #[test]
+    fn zero_at_start_names_are_outputs() {
+        for name in ZERO_AT_START {
+            let v = variables::by_name(name).unwrap_or_else(|| panic!("{name} not in the table"));
+            assert_eq!(v.causality, Causality::Output, "{name}");
+        }
+    }
+
+    #[test]
+    fn every_output_is_listed_once_with_matching_kinds() {
+        let xml = generate();
+        let outputs = xml.split("<Outputs>").nth(1).unwrap();
+        let outputs = outputs.split("</Outputs>").next().unwrap();
+        let n_out = variables::variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .count();
+        assert_eq!(outputs.matches("<Unknown ").count(), n_out);
+        // The terminal current feeds through from U (index 1); the tip angle does not.
+        let i = variables::by_name("i").unwrap();
+        assert!(outputs.contains(&format!(
+            "<Unknown index=\"{}\" dependencies=\"1\" dependenciesKind=\"dependent\"/>",
+            i.vr + 1
+        )));
+        let th = variables::by_name("theta_tip").unwrap();
+        assert!(outputs.contains(&format!(
+            "<Unknown index=\"{}\" dependencies=\"\" dependenciesKind=\"\"/>",
+            th.vr + 1
+        )));
+    }
+}

@@ -1,0 +1,92 @@
+//! Running other programs: say what runs, and fail loudly with the exit status.
+
+use std::ffi::OsStr;
+use std::path::PathBuf;
+use std::process::{Command, ExitStatus};
+
+use crate::{Error, Result};
+
+/// The cargo that runs us (cargo sets `CARGO` for `cargo run`), else `cargo` on PATH.
+pub fn cargo() -> Command {
+    let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
+    let mut c = Command::new(cargo);
+    c.current_dir(crate::repo_root());
+    c
+}
+
+/// The whole command line, for messages.
+pub fn describe(c: &Command) -> String {
+    let mut s = c.get_program().to_string_lossy().into_owned();
+    for a in c.get_args() {
+        s.push(' ');
+        s.push_str(&a.to_string_lossy());
+    }
+    s
+}
+
+/// Print a step banner.
+pub fn banner(what: &str) {
+    eprintln!("\n==> {what}");
+}
+
+/// Run to completion with inherited stdio; the exit status, or an error if it could not
+/// start.
+pub fn status(c: &mut Command) -> Result<ExitStatus> {
+    eprintln!("    $ {}", describe(c));
+    c.status().map_err(|e| Error::Command {
+        what: describe(c),
+        detail: format!("could not start: {e}"),
+    })
+}
+
+/// Run to completion; an error unless it exits with status 0.
+pub fn run(c: &mut Command) -> Result<()> {
+    let st = status(c)?;
+    if st.success() {
+        Ok(())
+    } else {
+        Err(Error::Command {
+            what: describe(c),
+            detail: format!("exit status {}", code(st)),
+        })
+    }
+}
+
+/// The exit code as text (or the signal that ended it).
+pub fn code(st: ExitStatus) -> String {
+    match st.code() {
+        Some(c) => c.to_string(),
+        None => "none (killed by a signal)".into(),
+    }
+}
+
+/// Is `program` startable (`program --version` exits 0)?
+pub fn available(program: impl AsRef<OsStr>, args: &[&str]) -> bool {
+    Command::new(program)
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .map(|s| s.success())
+        .unwrap_or(false)
+}
+
+/// The release build of the FMU's shared library.
+pub fn fmu_library() -> PathBuf {
+    target_dir().join("release").join("libtrilayer_fmu.so")
+}
+
+/// The workspace's target directory (CARGO_TARGET_DIR if set).
+pub fn target_dir() -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(d) => {
+            let d = PathBuf::from(d);
+            if d.is_absolute() {
+                d
+            } else {
+                crate::repo_root().join(d)
+            }
+        }
+        None => crate::repo_root().join("target"),
+    }
+}
