@@ -62,7 +62,8 @@ fn run(n: usize, rtol: f64, mode: Mode, mut sample: impl FnMut(f64, &Outputs)) -
             for k in 0..halves {
                 let t = k as f64 * 0.5 * PERIOD;
                 sim.set_input(InputVar::U, square(t + 1e-9));
-                sim.do_step(0.5 * PERIOD).expect("the default experiment runs");
+                sim.do_step(0.5 * PERIOD)
+                    .expect("the default experiment runs");
                 sample(sim.time(), sim.outputs());
             }
         }
@@ -85,12 +86,13 @@ fn median_time(n: usize, mode: Mode) -> (f64, Stats) {
 
 fn table() {
     println!("Default experiment: ±1.1 V square wave, 0.1 Hz, 20 s, rtol 1e-6 (median wall time)");
-    println!(
-        "| n | mode | wall ms | real-time factor | steps | rejected | RHS | Jacobians | LU |"
-    );
+    println!("| n | mode | wall ms | real-time factor | steps | rejected | RHS | Jacobians | LU |");
     println!("|---|---|---|---|---|---|---|---|---|");
     for n in [3, 5, 10, 20, 50] {
-        for (name, mode) in [("comm 0.01", Mode::Comm(0.01)), ("4 steps", Mode::HalfPeriods)] {
+        for (name, mode) in [
+            ("comm 0.01", Mode::Comm(0.01)),
+            ("4 steps", Mode::HalfPeriods),
+        ] {
             let (t, s) = median_time(n, mode);
             println!(
                 "| {n} | {name} | {:.3} | {:.0} | {} | {} | {} | {} | {} |",
@@ -109,8 +111,18 @@ fn table() {
 /// The outputs compared in the work-precision table.
 fn picks(o: &Outputs) -> [f64; 12] {
     [
-        o.i, o.theta_tip, o.x_tip, o.y_tip, o.q, o.w_in, o.w_joule, o.e_el, o.w_act, o.e_kin,
-        o.e_pot, o.w_damp,
+        o.i,
+        o.theta_tip,
+        o.x_tip,
+        o.y_tip,
+        o.q,
+        o.w_in,
+        o.w_joule,
+        o.e_el,
+        o.w_act,
+        o.e_kin,
+        o.e_pot,
+        o.w_damp,
     ]
 }
 

@@ -209,7 +209,9 @@ impl Simulation {
                 "step size h = {h} must be positive and finite"
             )));
         }
-        if let Some(k) = (0..3).find(|&k| !(self.inputs[k].is_finite() && self.slopes[k].is_finite())) {
+        if let Some(k) =
+            (0..3).find(|&k| !(self.inputs[k].is_finite() && self.slopes[k].is_finite()))
+        {
             return Err(SimError::Argument(format!(
                 "input {:?} = {} (slope {}) is not finite",
                 InputVar::ALL[k],
@@ -292,7 +294,9 @@ impl Simulation {
     pub fn deserialize(bytes: &[u8]) -> Result<Self, SimError> {
         let bad = |m: String| SimError::State(m);
         if bytes.len() < 16 || &bytes[..8] != MAGIC {
-            return Err(bad("not a TrilayerActuator state (magic bytes missing)".into()));
+            return Err(bad(
+                "not a TrilayerActuator state (magic bytes missing)".into()
+            ));
         }
         let mut r = Reader { bytes, pos: 8 };
         let version = r.u64()?;
@@ -332,9 +336,8 @@ impl Simulation {
                 state.y.len()
             )));
         }
-        let mut s = Simulation::new(params, rtol, state.t).map_err(|e| {
-            SimError::State(format!("the stored parameters are invalid: {e}"))
-        })?;
+        let mut s = Simulation::new(params, rtol, state.t)
+            .map_err(|e| SimError::State(format!("the stored parameters are invalid: {e}")))?;
         if state.y.len() != s.actuator.dim() {
             return Err(bad(format!(
                 "{} states stored, the model has {}",
@@ -343,7 +346,9 @@ impl Simulation {
             )));
         }
         if state.tol.rtol != s.solver.tolerances().rtol {
-            return Err(bad("integrator tolerance differs from the stored rtol".into()));
+            return Err(bad(
+                "integrator tolerance differs from the stored rtol".into()
+            ));
         }
         s.solver.set_state(&state);
         s.inputs = inputs;
@@ -433,7 +438,11 @@ fn read_params(r: &mut Reader) -> Result<Params, SimError> {
     p.massless = match r.u64()? {
         0 => false,
         1 => true,
-        other => return Err(SimError::State(format!("massless flag {other} is not 0 or 1"))),
+        other => {
+            return Err(SimError::State(format!(
+                "massless flag {other} is not 0 or 1"
+            )))
+        }
     };
     for v in p
         .c_sigma_top

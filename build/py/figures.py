@@ -56,7 +56,7 @@ def plot_icon(r, path):
     # layers drawn (thickness exaggerated) in three colours, clamped on the left.
     reach = float(np.max(np.abs(r["theta_tip"]))) if "theta_tip" in r else 0.0
     total = reach if reach > 1.0 else 1.5 * math.pi
-    total = min(total, 1.9 * math.pi)
+    total = min(total, 1.5 * math.pi)  # a full turn would hide the clamp
     s = np.linspace(0.0, 1.0, 200)
     phi = total * s
     radius = 1.0 / total
@@ -71,9 +71,9 @@ def plot_icon(r, path):
         xs = np.concatenate([x + lo * nx, (x + hi * nx)[::-1]])
         ys = np.concatenate([y + lo * ny, (y + hi * ny)[::-1]])
         ax.fill(xs, ys, color=color, lw=0)
-    ax.add_patch(plt.Rectangle((-0.12, -0.12), 0.12, 0.24, color="#555555"))
-    xs = np.concatenate([x + 2 * h * nx, x - 2 * h * nx, [-0.12, 0.0]])
-    ys = np.concatenate([y + 2 * h * ny, y - 2 * h * ny, [-0.12, 0.12]])
+    ax.add_patch(plt.Rectangle((-0.08, -0.09), 0.08, 0.18, color="#555555"))
+    xs = np.concatenate([x + 2 * h * nx, x - 2 * h * nx, [-0.08, 0.0]])
+    ys = np.concatenate([y + 2 * h * ny, y - 2 * h * ny, [-0.09, 0.09]])
     cx, cy = (xs.max() + xs.min()) / 2, (ys.max() + ys.min()) / 2
     half = 0.55 * max(xs.max() - xs.min(), ys.max() - ys.min())
     ax.set_aspect("equal")

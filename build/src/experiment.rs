@@ -6,8 +6,8 @@
 //! The reference result is computed here by the safe core, `trilayer_fmu::simulation::
 //! Simulation`, driven exactly as FMPy's `simulate_fmu` drives the FMU (FMI-NOTES d.2):
 //! communication points `t_k = start + k·interval` (computed like FMPy, in f64), step size
-//! `t_{k+1} − t_k`, the input set at `t_k` and held over the step (sample-and-hold), outputs
-//! read at `t_{k+1}`. So the FMU run by FMPy with the same input table must give the same
+//! `t_{k+1} − t_k` (resynchronised as fmi2DoStep does), the input set at `t_k` and held over
+//! the step (sample-and-hold), outputs read at `t_{k+1}`. So the FMU run by FMPy with the same input table must give the same
 //! numbers (tests/fmpy/test_reference.py compares them).
 
 use trilayer_fmu::model::Params;
@@ -135,7 +135,16 @@ pub fn reference_result(e: &DefaultExperiment) -> Result<ResultTable, SimError> 
     for k in 0..grid.len() - 1 {
         u = e.square_wave(&grid, k);
         sim.set_input(InputVar::U, u);
-        sim.do_step(grid[k + 1] - grid[k])?;
+        // The step rule of fmi2DoStep (src/fmi2/instance.rs): the importer's step h from its
+        // communication point t_k; when the FMU's time has drifted from t_k in the last
+        // bits, the step that ends exactly at t_k + h.
+        let h = grid[k + 1] - grid[k];
+        let step = if grid[k] == sim.time() {
+            h
+        } else {
+            grid[k] + h - sim.time()
+        };
+        sim.do_step(step)?;
         rows.push(record(&sim, grid[k + 1], u));
     }
     Ok(ResultTable { columns, rows })

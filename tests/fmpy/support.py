@@ -1,0 +1,111 @@
+"""Helpers of the FMPy tests: the packaged FMU's path, a recording logger, instances with
+it, and the drives of the experiments.
+
+The FMU is target/fmu/TrilayerActuator.fmu (or $TRILAYER_FMU), written by
+`cargo fmu package`; `cargo fmu test` packages it before running these tests.
+"""
+
+import ctypes
+import os
+import pathlib
+
+import numpy as np
+from fmpy import calloc, free
+from fmpy.fmi2 import (
+    FMU2Slave,
+    fmi2CallbackAllocateMemoryTYPE,
+    fmi2CallbackFreeMemoryTYPE,
+    fmi2CallbackFunctions,
+    fmi2CallbackLoggerTYPE,
+)
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+FMU = pathlib.Path(os.environ.get("TRILAYER_FMU", ROOT / "target" / "fmu" / "TrilayerActuator.fmu"))
+
+# The default experiment (modelDescription's DefaultExperiment and build/src/experiment.rs).
+AMPLITUDE = 1.1
+FREQUENCY = 0.1
+STOP = 20.0
+INTERVAL = 0.01
+
+
+# ---- a recording logger --------------------------------------------------------------------
+# FMPy's native proxy (addLoggerProxy) formats the printf-style message and calls ONE
+# process-wide Python logger, the last one installed. So there is exactly one, kept alive
+# for the whole session; tests read and clear LOG.
+LOG = []
+
+
+def _record(env, instance_name, status, category, message):
+    LOG.append(
+        dict(
+            env=env,
+            instance=instance_name.decode("utf-8", "replace") if instance_name else None,
+            status=status,
+            category=category.decode("utf-8", "replace") if category else None,
+            message=message.decode("utf-8", "replace") if message else "",
+        )
+    )
+
+
+RECORDING_LOGGER = fmi2CallbackLoggerTYPE(_record)
+_CALLOC = fmi2CallbackAllocateMemoryTYPE(calloc)
+_FREE = fmi2CallbackFreeMemoryTYPE(free)
+
+
+def recording_callbacks(env=None):
+    """fmi2CallbackFunctions with the recording logger and `env` as componentEnvironment."""
+    from fmpy.logging import addLoggerProxy
+
+    cb = fmi2CallbackFunctions()
+    cb.logger = RECORDING_LOGGER
+    cb.allocateMemory = _CALLOC
+    cb.freeMemory = _FREE
+    cb.componentEnvironment = env
+    addLoggerProxy(ctypes.byref(cb))
+    return cb
+
+
+def messages():
+    return [r["message"] for r in LOG]
+
+
+def new_slave(md, unzipdir, name="instance", env=None, logging_on=False):
+    """An instantiated FMU2Slave with the recording logger."""
+    fmu = FMU2Slave(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=md.coSimulation.modelIdentifier,
+        instanceName=name,
+    )
+    fmu.instantiate(callbacks=recording_callbacks(env), loggingOn=logging_on)
+    return fmu
+
+
+# ---- drives ---------------------------------------------------------------------------------
+
+
+def grid(stop=STOP, interval=INTERVAL, start=0.0):
+    """The communication points FMPy's simulate_fmu uses: start + k*interval."""
+    n = int(round((stop - start) / interval))
+    return start + np.arange(n + 1) * interval
+
+
+def square_wave(t, amplitude=AMPLITUDE, frequency=FREQUENCY):
+    """+A in the first half period, -A in the second; at a switch point the value after it."""
+    phase = np.floor(t / (0.5 / frequency) + 1e-9)
+    return np.where(phase % 2 == 0, amplitude, -amplitude)
+
+
+def triangle_wave(t, amplitude=AMPLITUDE, frequency=FREQUENCY):
+    """0 at t = 0, rising to +A at a quarter period, -A at three quarters, ..."""
+    p = (t * frequency) % 1.0
+    return amplitude * np.where(p < 0.25, 4 * p, np.where(p < 0.75, 2 - 4 * p, 4 * p - 4))
+
+
+def signals(t, u):
+    return np.array(list(zip(t, u)), dtype=[("time", np.float64), ("U", np.float64)])
+
+
+def outputs(md):
+    return [v.name for v in md.modelVariables if v.causality == "output"]

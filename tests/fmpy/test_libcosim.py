@@ -1,0 +1,66 @@
+"""A second, independent importer: libcosim (libcosimpy from PyPI; libcosim loads FMUs with
+the FMI Library, FMIL) runs the default experiment, and its results agree with FMPy's.
+
+They cannot agree bit for bit: libcosim counts time in integer nanoseconds, so its
+communication points (k * 10_000_000 ns as double seconds) differ from FMPy's (k * 0.01) in
+the last bits, and the FMU's adaptive integrator may then choose different internal steps.
+They agree to the integrator's accuracy: rtol = 1e-6 per step, so 1e-4 of each output's
+range over the 20 s run."""
+
+import numpy as np
+import pytest
+from fmpy import simulate_fmu
+
+from support import STOP, INTERVAL, outputs, signals
+
+NAMES = ["i", "theta_tip", "Q", "W_in", "E_el", "x_tip", "y_tip", "v[5]", "shape_y[10]"]
+STEP_NS = 10_000_000  # 0.01 s
+
+
+def libcosim_run(fmu_path, vrs):
+    try:
+        from libcosimpy.CosimExecution import CosimExecution
+        from libcosimpy.CosimManipulator import CosimManipulator
+        from libcosimpy.CosimObserver import CosimObserver
+        from libcosimpy.CosimSlave import CosimLocalSlave
+        from libcosimpy._internal import get_last_error_message
+    except Exception as e:  # pragma: no cover - reported, never silent
+        pytest.skip(f"libcosimpy cannot be imported here: {e!r}")
+
+    execution = CosimExecution.from_step_size(step_size=STEP_NS)
+    slave = CosimLocalSlave(fmu_path=fmu_path, instance_name="trilayer")
+    index = execution.add_local_slave(local_slave=slave)
+    if index < 0:
+        pytest.fail(f"libcosim could not load the FMU: {get_last_error_message()}")
+    observer = CosimObserver.create_last_value()
+    execution.add_observer(observer=observer)
+    manipulator = CosimManipulator.create_override()
+    execution.add_manipulator(manipulator=manipulator)
+    assert execution.real_initial_value(slave_index=index, variable_reference=vrs["U"], value=1.1)
+
+    out_vrs = [vrs[n] for n in NAMES]
+    rows = []
+    steps = int(round(STOP / INTERVAL))
+    for k in range(steps):
+        # the square wave: -1.1 V from 5 s, +1.1 V from 10 s, -1.1 V from 15 s
+        u = 1.1 if (k // 500) % 2 == 0 else -1.1
+        assert manipulator.slave_real_values(index, [vrs["U"]], [u])
+        ok = execution.step()
+        if not ok:
+            pytest.fail(f"libcosim step {k} failed: {get_last_error_message()}")
+        rows.append(observer.last_real_values(index, out_vrs))
+    return np.array(rows)
+
+
+def test_libcosim_agrees_with_fmpy(fmu_path, md, vrs):
+    cosim = libcosim_run(fmu_path, vrs)
+    t = np.array([0.0, 5.0, 5.0, 10.0, 10.0, 15.0, 15.0, 20.0])
+    u = np.array([1.1, 1.1, -1.1, -1.1, 1.1, 1.1, -1.1, -1.1])
+    ref = simulate_fmu(fmu_path, stop_time=STOP, output_interval=INTERVAL, input=signals(t, u),
+                       output=outputs(md))
+    assert cosim.shape == (len(ref) - 1, len(NAMES))
+    for j, name in enumerate(NAMES):
+        a, b = cosim[:, j], ref[name][1:]
+        scale = np.max(np.abs(b))
+        err = np.max(np.abs(a - b)) / scale
+        assert err <= 1e-4, (name, err)
