@@ -107,10 +107,11 @@
     </Unit>
   </UnitDefinitions>
   <LogCategories>
-    <Category name="logStatusWarning" description="Calls that return fmi2Warning"/>
-    <Category name="logStatusError" description="Calls that return fmi2Error or fmi2Discard"/>
-    <Category name="logStatusFatal" description="Calls that return fmi2Fatal"/>
-    <Category name="logSolverStatistics" description="Integrator statistics after every fmi2DoStep"/>
+    <Category name="logStatusWarning" description="Warnings: a material law evaluated beyond its characterized range (once per law and run)"/>
+    <Category name="logStatusDiscard" description="Communication steps the solver could not complete (fmi2Discard), with the last successful time"/>
+    <Category name="logStatusError" description="Errors: illegal call sequences, bad arguments, invalid parameters (always logged)"/>
+    <Category name="logStatusFatal" description="Fatal errors: internal failures caught at the C boundary (always logged)"/>
+    <Category name="logSolver" description="Solver statistics per communication step"/>
   </LogCategories>
   <DefaultExperiment startTime="0" stopTime="20" tolerance="1e-6" stepSize="0.01"/>
   <ModelVariables>

@@ -10,6 +10,7 @@ installed here) does to a Co-Simulation FMU, done through FMPy's FMU2Slave:
 """
 
 import ctypes
+import pathlib
 
 import numpy as np
 import pytest
@@ -51,7 +52,8 @@ def test_checker_loop_reads_every_variable_at_every_point(md, vrs, unzipdir):
     fmu.exitInitializationMode()
     read_everything(fmu, reals, ints, bools)
 
-    t_start, t_end = md.defaultExperiment.startTime, md.defaultExperiment.stopTime
+    t_start = float(md.defaultExperiment.startTime)
+    t_end = float(md.defaultExperiment.stopTime)
     h = (t_end - t_start) / N_OUTPUT_POINTS
     t = t_start
     points = 0
@@ -82,7 +84,7 @@ def test_instance_name_is_copied_and_environment_passed(md, unzipdir):
     callbacks = recording_callbacks(env_ptr)
     fmu.callbacks = callbacks  # keep alive
     name = ctypes.create_string_buffer(b"original-name")
-    resource = ("file://" + unzipdir + "/resources").encode()
+    resource = pathlib.Path(unzipdir, "resources").as_uri().encode()
     fmu.component = fmu.fmi2Instantiate(name, 1, md.guid.encode(), resource, ctypes.byref(callbacks),
                                         0, 1)
     assert fmu.component

@@ -1,11 +1,13 @@
 """A second, independent importer: libcosim (libcosimpy from PyPI; libcosim loads FMUs with
 the FMI Library, FMIL) runs the default experiment, and its results agree with FMPy's.
 
-They cannot agree bit for bit: libcosim counts time in integer nanoseconds, so its
+They need not agree bit for bit: libcosim counts time in integer nanoseconds, so its
 communication points (k * 10_000_000 ns as double seconds) differ from FMPy's (k * 0.01) in
-the last bits, and the FMU's adaptive integrator may then choose different internal steps.
-They agree to the integrator's accuracy: rtol = 1e-6 per step, so 1e-4 of each output's
-range over the 20 s run."""
+the last bits, and the FMU's adaptive integrator sees slightly different step sizes. That
+perturbs the results by rounding (measured: below 2e-13 of each output's range); if it
+flipped an accept/reject decision of the error control, the runs would still agree to the
+integrator's accuracy (rtol = 1e-6). So 1e-5 of each output's range over the 20 s run: far
+above both, far below any real disagreement (a step of input timing gives ~1e-2)."""
 
 import numpy as np
 import pytest
@@ -24,9 +26,11 @@ def libcosim_run(fmu_path, vrs):
         from libcosimpy.CosimObserver import CosimObserver
         from libcosimpy.CosimSlave import CosimLocalSlave
         from libcosimpy._internal import get_last_error_message
+        from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
     except Exception as e:  # pragma: no cover - reported, never silent
         pytest.skip(f"libcosimpy cannot be imported here: {e!r}")
 
+    log_output_level(CosimLogLevel.WARNING)  # libcosim's debug log names every FMI call
     execution = CosimExecution.from_step_size(step_size=STEP_NS)
     slave = CosimLocalSlave(fmu_path=fmu_path, instance_name="trilayer")
     index = execution.add_local_slave(local_slave=slave)
@@ -63,4 +67,4 @@ def test_libcosim_agrees_with_fmpy(fmu_path, md, vrs):
         a, b = cosim[:, j], ref[name][1:]
         scale = np.max(np.abs(b))
         err = np.max(np.abs(a - b)) / scale
-        assert err <= 1e-4, (name, err)
+        assert err <= 1e-5, (name, err)
