@@ -2,8 +2,10 @@
 //!
 //! 1. `cargo fmt --all -- --check` (when rustfmt is installed)
 //! 2. `cargo clippy --workspace --all-targets -- -D warnings` (when clippy is installed)
-//! 3. `cargo test --release --workspace` (release: the physics tests integrate stiff
-//!    systems, and the release build is shared with `package`)
+//! 3. `cargo test --release --workspace` (optimized: the physics tests integrate stiff
+//!    systems), with fat LTO and codegen-units = 1 switched off for this build only: they
+//!    cost minutes of linking per test binary and change nothing a test can see. The
+//!    packaged library is built by `package` with the real release profile.
 //! 4. `codegen --check`
 //! 5. `package` (ends with FMPy's validation)
 //! 6. pytest tests/fmpy (FMPy, the compliance-checker loop, libcosimpy)
@@ -81,7 +83,12 @@ pub fn test() -> Result<()> {
     }
     steps.push((
         "cargo test",
-        Box::new(|| run(cargo().args(["test", "--release", "--workspace"]))),
+        Box::new(|| {
+            run(cargo()
+                .args(["test", "--release", "--workspace"])
+                .env("CARGO_PROFILE_RELEASE_LTO", "false")
+                .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "16"))
+        }),
     ));
     steps.push(("codegen --check", Box::new(|| codegen(true))));
     steps.push(("package", Box::new(|| package::package().map(|_| ()))));
