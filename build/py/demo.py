@@ -37,7 +37,10 @@ def square_wave_table(amplitude, frequency, stop):
         rows += [(t, before), (t, -before)]
         k += 1
     rows.append((stop, rows[-1][1]))
-    return np.array(rows, dtype=[("time", np.float64), ("U", np.float64)])
+    # zero tip force, given so that FMPy sets every input (and does not warn)
+    rows = [(t, u, 0.0, 0.0) for t, u in rows]
+    dtype = [("time", np.float64), ("U", np.float64), ("F_tip_x", np.float64), ("F_tip_y", np.float64)]
+    return np.array(rows, dtype=dtype)
 
 
 def save(fig, path):

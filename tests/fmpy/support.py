@@ -104,7 +104,10 @@ def triangle_wave(t, amplitude=AMPLITUDE, frequency=FREQUENCY):
 
 
 def signals(t, u):
-    return np.array(list(zip(t, u)), dtype=[("time", np.float64), ("U", np.float64)])
+    """FMPy input table: U, and zero tip force (so FMPy sets every input and does not warn)."""
+    zero = np.zeros_like(np.asarray(t, dtype=np.float64))
+    dtype = [("time", np.float64), ("U", np.float64), ("F_tip_x", np.float64), ("F_tip_y", np.float64)]
+    return np.array(list(zip(t, u, zero, zero)), dtype=dtype)
 
 
 def outputs(md):
