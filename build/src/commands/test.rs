@@ -126,6 +126,8 @@ pub fn test() -> Result<()> {
         times.push((name, t0.elapsed().as_secs_f64()));
         if let Err(e) = r {
             report(&times);
+            // the plain closing line CI reads: test steps, not individual tests
+            println!("steps: {} passed, 1 failed", times.len() - 1);
             return Err(Error::Check(format!("test step `{name}` failed: {e}")));
         }
     }
@@ -134,6 +136,7 @@ pub fn test() -> Result<()> {
         "\nall test steps passed in {:.0} s",
         started.elapsed().as_secs_f64()
     );
+    println!("steps: {} passed, 0 failed", times.len());
     Ok(())
 }
 
