@@ -9,7 +9,8 @@
 //! 4. `codegen --check`
 //! 5. `package` (ends with FMPy's validation)
 //! 6. pytest tests/fmpy (FMPy, the compliance-checker loop, libcosimpy)
-//! 7. `examples/run_all.py --quick` and pytest tests/examples, when they exist
+//! 7. `examples/run_all.py --quick` (unless a pytest under tests/ already runs it) and
+//!    pytest tests/examples, when they exist
 
 use std::path::Path;
 use std::time::Instant;
@@ -96,7 +97,9 @@ pub fn test() -> Result<()> {
         "pytest tests/fmpy",
         Box::new(|| pytest(&fmpy_dir, &fmu, true)),
     ));
-    if run_all.exists() {
+    if run_all.exists() && tested_by_pytest(&root.join("tests"), "run_all.py") {
+        eprintln!("    examples/run_all.py is run by a pytest under tests/ (it names run_all.py)");
+    } else if run_all.exists() {
         steps.push((
             "examples/run_all.py --quick",
             Box::new(|| {
@@ -138,6 +141,27 @@ pub fn test() -> Result<()> {
     );
     println!("steps: {} passed, 0 failed", times.len());
     Ok(())
+}
+
+/// Does any `test_*.py` under `dir` (recursively) mention `needle`?
+fn tested_by_pytest(dir: &Path, needle: &str) -> bool {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return false;
+    };
+    entries.filter_map(|e| e.ok().map(|e| e.path())).any(|p| {
+        if p.is_dir() {
+            tested_by_pytest(&p, needle)
+        } else {
+            let is_test = p
+                .file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("test_") && n.ends_with(".py"));
+            is_test
+                && std::fs::read_to_string(&p)
+                    .map(|t| t.contains(needle))
+                    .unwrap_or(false)
+        }
+    })
 }
 
 fn report(times: &[(&str, f64)]) {
