@@ -42,6 +42,9 @@ def test_checker_loop_reads_every_variable_at_every_point(md, vrs, unzipdir):
     env_ptr = ctypes.addressof(env)
     LOG.clear()
     fmu = new_slave(md, unzipdir, name="checker", env=env_ptr, logging_on=True)
+    # the checker starts by comparing these with the modelDescription's fmiVersion
+    assert fmu.getVersion() == "2.0"
+    assert fmu.getTypesPlatform() == "default"
     fmu.setDebugLogging(True, [])  # every category: the solver log gives messages every step
     reals, ints, bools = by_type(md, "Real"), by_type(md, "Integer"), by_type(md, "Boolean")
     assert ints and bools
