@@ -1,6 +1,5 @@
 """Drive the FMU through fmpy's FMU2Slave for the cross-check experiments."""
 
-import shutil
 import tempfile
 import zipfile
 from pathlib import Path
@@ -15,27 +14,16 @@ _OUTPUTS = (["i", "Q", "theta_tip", "x_tip", "y_tip", "strain"]
 _CONSTANTS = ["f_1", "f_2", "f_3", "tau_D", "tau_S", "tau_L", "EI", "beta"]
 
 
-def find_fmu(root):
-    """An unzipped FMU directory: from a packaged .fmu under target/ if there is one, else
-    from the release cdylib plus modelDescription/modelDescription.xml. None if neither."""
-    root = Path(root)
-    fmus = sorted((root / "target").glob("**/*.fmu"), key=lambda p: p.stat().st_mtime)
+def find_fmu(fmu_path):
+    """The packaged FMU (target/fmu/TrilayerActuator.fmu or $TRILAYER_FMU, see support.py),
+    unzipped into a fresh directory; None if it has not been packaged."""
+    fmu_path = Path(fmu_path)
+    if not fmu_path.is_file():
+        return None
     tmp = Path(tempfile.mkdtemp(prefix="xcheck_fmu_"))
-    if fmus:
-        with zipfile.ZipFile(fmus[-1]) as z:
-            z.extractall(tmp)
-        return tmp
-    md = root / "modelDescription" / "modelDescription.xml"
-    lib = root / "target" / "release" / "libtrilayer_fmu.so"
-    if md.exists() and lib.exists():
-        from fmpy import read_model_description
-        shutil.copy(md, tmp / "modelDescription.xml")
-        ident = read_model_description(str(tmp)).coSimulation.modelIdentifier
-        (tmp / "binaries" / "linux64").mkdir(parents=True)
-        shutil.copy(lib, tmp / "binaries" / "linux64" / f"{ident}.so")
-        return tmp
-    shutil.rmtree(tmp)
-    return None
+    with zipfile.ZipFile(fmu_path) as z:
+        z.extractall(tmp)
+    return tmp
 
 
 def _instance(fmu_dir, p):

@@ -1,9 +1,10 @@
 """Cross-check of the Rust model against an independent numpy/scipy implementation of
 MODEL.md (tests/reference/, written from MODEL.md alone).
 
-The Rust side is driven through the FMU when one is available (a packaged .fmu, or the
-cdylib plus modelDescription/modelDescription.xml), else through the Rust test
-tests/reference_compare.rs, which writes the same experiments to target/reference_compare/.
+The Rust side is driven through the packaged FMU (support.FMU: target/fmu/TrilayerActuator.fmu
+or $TRILAYER_FMU) with fmpy's FMU2Slave. Without one (or with XCHECK_BACKEND=rust) it is the
+Rust test tests/reference_compare.rs, which writes the same experiments to
+target/reference_compare/ from trilayer_fmu::simulation::Simulation.
 
 Run: .venv/bin/python -m pytest tests/fmpy/test_reference_model.py -q
 """
@@ -29,6 +30,7 @@ from reference.simulate import simulate  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import fmu_driver  # noqa: E402  (tests/fmpy/fmu_driver.py)
+from support import FMU  # noqa: E402
 
 # Must match experiments() in tests/reference_compare.rs.
 # name: (params, F_tip, [(t_switch, U)], h, steps)
@@ -49,9 +51,10 @@ CONST_RTOL = 1e-10
 
 
 def _rust_backend():
-    fmu = fmu_driver.find_fmu(ROOT)
-    if fmu is not None and os.environ.get("XCHECK_BACKEND", "fmu") == "fmu":
-        return "fmu", fmu
+    if os.environ.get("XCHECK_BACKEND", "fmu") == "fmu":
+        fmu = fmu_driver.find_fmu(FMU)
+        if fmu is not None:
+            return "fmu", fmu
     return "rust", None
 
 
@@ -93,14 +96,14 @@ def _reference(name):
     return simulate(p, segs, ts, rtol=1e-10, F=F)
 
 
-def _compare(name, rust):
+def _compare(name, rust, kind):
     _, ref = _reference(name)
     worst = {}
     for k, r in ref.items():
         span = np.ptp(r)
         d = np.max(np.abs(rust[k] - r))
         worst[k] = d / span if span > 0 else d / 1e-30
-    print(f"\n{name}: max |rust - ref| / range")
+    print(f"\n{name} ({kind} backend): max |rust - ref| / range")
     for k, v in worst.items():
         print(f"  {k:12s} {v:.2e}")
     return ref, worst
@@ -112,7 +115,7 @@ def test_trajectories_agree(rust_results, name):
     rust = res[name]
     np.testing.assert_allclose(rust["t"], np.arange(EXPERIMENTS[name][4] + 1) * EXPERIMENTS[name][3],
                                rtol=0, atol=1e-12)
-    _, worst = _compare(name, rust)
+    _, worst = _compare(name, rust, kind)
     bad = {k: v for k, v in worst.items() if not v <= REL_RANGE_TOL}
     assert not bad, f"{kind} backend disagrees with the reference: {bad}"
 
