@@ -44,8 +44,11 @@ EXPERIMENTS = {
     "clamped_n1": (RefParams(n=1), (0.0, 0.0), [(0.0, 6.0), (0.8, -6.0)], 0.02, 100),
 }
 
-# agreement required, as a fraction of each output's range over the run (both sides
-# integrate at rtol 1e-10; measured agreement is ~1e-8, see the report in the commit)
+# agreement required, as a fraction of each output's range over the run. Both sides integrate
+# at rtol 1e-10; measured (FMU backend): <= 8e-9 for every output of every experiment. The
+# reference's own integration error: BDF with its interpolant vs Radau restarted at every
+# sample agree to <= 2.5e-9 of range on square_n3. Dropping the h²/12 rotary-inertia term
+# (3e-5 of the inertia) from the reference makes square_n3 fail (E_kin off by 1e-5 of range).
 REL_RANGE_TOL = 1e-6
 CONST_RTOL = 1e-10
 
@@ -172,3 +175,19 @@ def test_reference_balances():
     assert np.max(np.abs(el_bal)) <= 1e-8 * np.max(np.abs(ref["W_in"]))
     mech_bal = ref["W_act"] + ref["W_ext"] - ref["E_kin"] - ref["E_pot"] - ref["W_damp"] + ref["W_mod"]
     assert np.max(np.abs(mech_bal)) <= 1e-8 * np.max(np.abs(ref["W_act"]))
+
+
+def test_reference_static_tip_force_model_md_9():
+    """MODEL.md §9 says a 2 µN tip force bends the n = 3 beam to "about −1.7 rad". The
+    static equilibrium K θ = J_tipᵀ F is −1.3086 rad (n = 5: −1.3176); −1.75 rad is the
+    first dynamic peak of a 2 µN step from rest (ζ = 0.39, t ≈ 27 ms), see the report."""
+    from scipy.optimize import fsolve
+
+    from reference.model import EI
+
+    p = RefParams(n=3)
+    k = EI(p, 0.0) / (p.L / p.n)
+    F = np.array([0.0, -2e-6])
+    th = fsolve(lambda th: k * th - mech.tip_jacobian(p, th).T @ F, np.full(3, -0.4))
+    assert np.max(np.abs(k * th - mech.tip_jacobian(p, th).T @ F)) < 1e-18
+    assert abs(th.sum() - (-1.3086)) < 1e-4
