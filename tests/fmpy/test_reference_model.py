@@ -12,6 +12,7 @@ Run: .venv/bin/python -m pytest tests/fmpy/test_reference_model.py -q
 import csv
 import functools
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -69,7 +70,9 @@ def rust_results():
         for name, (p, F, inputs, h, steps) in EXPERIMENTS.items():
             res[name] = fmu_driver.run(fmu, p, F, inputs, h, steps)
         res["constants"] = {n: fmu_driver.constants(fmu, RefParams(n=n)) for n in (1, 3, 5, 20)}
-        return kind, res
+        yield kind, res
+        shutil.rmtree(fmu, ignore_errors=True)
+        return
     subprocess.run(
         ["cargo", "test", "--release", "--quiet", "--test", "reference_compare"],
         cwd=ROOT, check=True, capture_output=True,
@@ -78,7 +81,7 @@ def rust_results():
     res = {name: _read_csv(out / f"{name}.csv") for name in EXPERIMENTS}
     c = _read_csv(out / "constants.csv")
     res["constants"] = {int(n): {k: c[k][j] for k in c if k != "n"} for j, n in enumerate(c["n"])}
-    return kind, res
+    yield kind, res
 
 
 def _read_csv(path):

@@ -5,7 +5,6 @@ W_ext, W_damp, W_mod] (same layout as the Rust contract, but nothing here depend
 """
 
 import numpy as np
-import scipy.linalg
 
 from . import electrical as el
 from . import mechanics as mech
@@ -35,10 +34,15 @@ class RefModel:
         self.theta0 = np.full(n, p.kappa0 * p.L / n)
         # §7: undamped chain linearized at θ = 0, u = 0 (eq. 15): K v = ω² M(0) v
         self.EI0 = EI(p, 0.0)
-        K0 = np.eye(n) * self.EI0 / (p.L / n)
+        # K is diagonal, so K v = ω² M v ⇔ (K^-½ M K^-½) w = ω⁻² w: the low modes are the
+        # LARGEST eigenvalues of a symmetric matrix, accurate to rounding relative to ω₁⁻²
+        # (scipy.linalg.eigh(K, M) factors the ill-conditioned M and loses 6.7e-10 of f_1
+        # at n = 100; this loses < 1e-14)
+        k0 = np.full(n, self.EI0 / (p.L / n))
         M0 = mech.mass_matrix(p, np.zeros(n))
-        w2 = scipy.linalg.eigh(K0, M0, eigvals_only=True)
-        omega = np.sqrt(np.sort(w2))
+        s = 1.0 / np.sqrt(k0)
+        mu = np.linalg.eigvalsh(s[:, None] * M0 * s[None, :])
+        omega = 1.0 / np.sqrt(np.sort(mu)[::-1])
         self.omega = omega
         f = np.zeros(3)
         f[: min(3, n)] = omega[:3] / (2 * np.pi)
