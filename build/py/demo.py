@@ -125,7 +125,8 @@ def main():
 
     print()
     print(f"TrilayerActuator default experiment (±{AMPLITUDE} V square wave, {FREQUENCY} Hz, {STOP:g} s)")
-    print(f"  peak current       {1e3 * r['i'].max():+.3f} mA / {1e3 * r['i'].min():+.3f} mA")
+    print(f"  peak current       {1e3 * r['i'].max():+.3f} mA / {1e3 * r['i'].min():+.3f} mA"
+          " (at the 0.01 s output points)")
     print(f"  tip angle range    {r['theta_tip'].min():+.3f} .. {r['theta_tip'].max():+.3f} rad")
     print(f"  first half period  W_in = {1e3 * w_in:.4f} mJ: stored E_el {share('E_el'):.1f} %, "
           f"dissipated W_joule {share('W_joule'):.1f} %, mechanical W_act {share('W_act'):.4f} %")
