@@ -8,15 +8,8 @@
 use trilayer_fmu::model::{Actuator, Input, Outputs, Params};
 use trilayer_fmu::solver::OdeSystem;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
+mod common;
+use common::Rng;
 
 fn random_state(a: &Actuator, rng: &mut Rng) -> Vec<f64> {
     let n = a.n();

@@ -8,16 +8,8 @@ use nalgebra::{DMatrix, DVector};
 use trilayer_fmu::model::{Actuator, Input, Params};
 use trilayer_fmu::solver::OdeSystem;
 
-/// A small deterministic generator (xorshift), uniform in [−1, 1).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
+mod common;
+use common::Rng;
 
 /// A random state: cell voltages spread over ±1.4 V (inside the fitted range, avoiding the
 /// clamp corners), large angles and rates.

@@ -8,15 +8,8 @@
 use trilayer_fmu::model::{Actuator, Input, Params};
 use trilayer_fmu::solver::OdeSystem;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
-}
+mod common;
+use common::Rng;
 
 /// Lengths L_0..L_n and masses m_1..m_n (MODEL.md §1, §5).
 fn geometry(p: &Params) -> (Vec<f64>, Vec<f64>, f64) {
