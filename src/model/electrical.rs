@@ -175,7 +175,11 @@ impl Line {
             for c in [-b, -a, a, b] {
                 if (x0 < c) != (x1 < c) && x0 != c {
                     let s = (c - x0) / (x1 - x0);
-                    if s > 0.0 && s < 1.0 && best.is_none_or(|m| s < m) {
+                    let smaller = match best {
+                        Some(m) => s < m,
+                        None => true,
+                    };
+                    if s > 0.0 && s < 1.0 && smaller {
                         best = Some(s);
                     }
                 }

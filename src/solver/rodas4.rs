@@ -124,21 +124,23 @@ enum Failure {
 ///
 /// | rtol  | error   | error(i) | error(θ_tip) | steps | rejected | RHS    | LU    | wall ms |
 /// |-------|---------|----------|--------------|-------|----------|--------|-------|---------|
-/// | 1e-4  | 4.8e-5  | 1.4e-6   | 1.1e-6       | 451   | 55       | 2985   | 506   | 3.7     |
-/// | 1e-5  | 6.2e-6  | 8.7e-7   | 1.3e-7       | 739   | 102      | 4948   | 841   | 9.9     |
-/// | 1e-6  | 3.6e-7  | 6.0e-8   | 7.1e-9       | 1293  | 127      | 8397   | 1420  | 17.8    |
-/// | 1e-7  | 3.9e-8  | 9.9e-9   | 1.1e-9       | 2340  | 155      | 14819  | 2495  | 33.3    |
-/// | 1e-8  | 2.7e-9  | 1.1e-9   | 1.4e-10      | 4440  | 164      | 27464  | 4604  | 65.7    |
-/// | 1e-9  | 5.4e-10 | 1.6e-10  | 1.9e-11      | 9003  | 209      | 55067  | 9212  | 131.8   |
-/// | 1e-10 | 1.7e-11 | 4.3e-12  | 5.3e-13      | 17937 | 242      | 108836 | 18179 | 284.4   |
+/// | 1e-4  | 3.4e-5  | 5.3e-7   | 4.2e-7       | 482   | 25       | 3021   | 507   | 3.3     |
+/// | 1e-5  | 4.2e-6  | 1.8e-7   | 5.0e-8       | 725   | 32       | 4514   | 757   | 5.1     |
+/// | 1e-6  | 4.1e-7  | 2.0e-8   | 4.7e-9       | 1270  | 30       | 7774   | 1300  | 10.0    |
+/// | 1e-7  | 7.5e-8  | 4.8e-9   | 8.3e-10      | 2323  | 45       | 14167  | 2367  | 16.1    |
+/// | 1e-8  | 1.6e-9  | 7.6e-11  | 3.6e-11      | 4436  | 57       | 26905  | 4490  | 28.3    |
+/// | 1e-9  | 4.5e-10 | 1.8e-10  | 2.3e-11      | 9000  | 84       | 54424  | 9082  | 56.0    |
+/// | 1e-10 | 5.5e-12 | 2.3e-12  | 4.0e-13      | 17971 | 123      | 108445 | 18090 | 110.6   |
 ///
 /// The error stays below rtol at every tolerance (the requirement Rodas4 was chosen for
 /// in SOLVER-NOTES.md) and falls by ~10 per decade of rtol for ~1.9× the work — the
 /// h ∝ tol^(1/4) of an error-per-step control on the 3rd-order embedded estimate. Steps
-/// at rtol 1e-6 (1293 at 0.1 s communication steps) are close to scipy Radau's 956 on the
-/// same model (SOLVER-NOTES). Wall times: machine load average ≈ 6 on 2 cores. About 10 %
-/// of the attempts are rejected, mostly where a cell crosses the C_V clamp at
-/// |u| = 0.25 V (a jump of dQ/du, MODEL.md §2): their number grows with n.
+/// at rtol 1e-6 (1270 at 0.1 s communication steps) are close to scipy Radau's 956 on the
+/// same model (SOLVER-NOTES). Wall times: machine load average ≈ 5 on 2 cores. 2–3 % of
+/// the attempts are rejected. Before steps were ended at kinks (`KINK_PAST`) it was 10 %
+/// at n = 5 and 1/3 at n = 50, mostly where a cell crosses the C_V clamp at |u| = 0.25 V
+/// (a jump of dQ/du, MODEL.md §2); the errors of this table were the same within a
+/// factor 2 (3.6e-7 at 1e-6, 3.9e-8 at 1e-7) for 8397 and 14819 RHS.
 ///
 /// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented. What it
 /// could save is bounded by the Jacobian's share of a step (`cargo bench --bench
