@@ -89,7 +89,7 @@ impl Chain {
             }
             self.phi[j] = p;
             self.phid[j] = pd;
-            let (s, c) = p.sin_cos();
+            let (s, c) = super::trig::sin_cos(p);
             self.sin[j] = s;
             self.cos[j] = c;
         }

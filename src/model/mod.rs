@@ -12,7 +12,8 @@
 //!
 //! Files: laws.rs (Table 3 laws), electrical.rs (transmission line, §3), mechanics.rs and
 //! mechanics_jacobian.rs (the chain, §5), system.rs (the ODE, outputs, energies),
-//! system_jacobian.rs (analytic Jacobian, structured W solve), linalg.rs (small kernels).
+//! system_jacobian.rs (analytic Jacobian, structured W solve), linalg.rs (small kernels),
+//! trig.rs (sin and cos together).
 
 // Numerical kernels index several arrays with one loop variable: index loops read like
 // the equations. `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also catches NaN.
@@ -27,6 +28,7 @@ pub mod outputs;
 pub mod params;
 pub mod system;
 mod system_jacobian;
+mod trig;
 
 pub use laws::{ClampEvents, Laws};
 pub use outputs::{Constants, Outputs, STATIONS};
