@@ -12,7 +12,6 @@
 //! L_j (−F_x sin φ_j + F_y cos φ_j) for a tip force F fixed in the clamp frame.
 //! In θ (φ = Sθ, S lower triangular of ones): M̂ = SᵀAS, e = Sᵀc, θ̈_j = φ̈_j − φ̈_{j−1}.
 
-use super::linalg::{cholesky_factor, cholesky_solve};
 use super::params::Params;
 
 /// The chain's constants and per-evaluation workspace.
@@ -26,17 +25,22 @@ pub struct Chain {
     pub mass: Vec<f64>,
     /// Constant inertia coefficients a_jk (row-major n×n).
     pub a: Vec<f64>,
+    /// Their generators: a_jk = L_j w_k for j < k, w_k = L_k (Σ_{i>k} m_i + ½ m_k).
+    pub w: Vec<f64>,
     // --- configuration of the last `configure` ---
     pub phi: Vec<f64>,
     pub sin: Vec<f64>,
     pub cos: Vec<f64>,
     pub phid: Vec<f64>,
-    /// A(φ), then its Cholesky factor after `factor_mass`.
+    /// A(φ) after `assemble` (tests and the eigenproblem; the RHS uses `factor_mass`).
     pub amat: Vec<f64>,
     /// Coriolis/centrifugal vector c(φ, φ̇) in φ.
     pub cvec: Vec<f64>,
     /// φ̈ of the last `acceleration`.
     pub psi: Vec<f64>,
+    /// LDLᵀ factors of A(φ) after `factor_mass` (see there): pivots d_k and generators g_k.
+    ldl_d: Vec<f64>,
+    ldl_g: Vec<[f64; 2]>,
     work: Vec<f64>,
 }
 
@@ -61,6 +65,9 @@ impl Chain {
                 a[k * n + j] = v;
             }
         }
+        let w = (0..n)
+            .map(|k| len[k] * (mass[k + 1..].iter().sum::<f64>() + 0.5 * mass[k]))
+            .collect();
         let z = vec![0.0; n];
         Chain {
             n,
@@ -68,6 +75,7 @@ impl Chain {
             l0: seg / 2.0,
             mass,
             a,
+            w,
             phi: z.clone(),
             sin: z.clone(),
             cos: z.clone(),
@@ -75,6 +83,8 @@ impl Chain {
             amat: vec![0.0; n * n],
             cvec: z.clone(),
             psi: z.clone(),
+            ldl_d: z.clone(),
+            ldl_g: vec![[0.0; 2]; n],
             work: z,
         }
     }
@@ -132,21 +142,92 @@ impl Chain {
         }
     }
 
-    /// Kinetic energy ½ φ̇ᵀ A φ̇ of the configured state (call before `factor_mass`).
+    /// Kinetic energy ½ φ̇ᵀ A φ̇ of the configured state, in O(n) with the generators:
+    /// φ̇ᵀAφ̇ = Σ_j a_jj φ̇_j² + 2 Σ_k w_k φ̇_k e_k · Σ_{j<k} L_j φ̇_j e_j, e_j = (cos φ_j, sin φ_j).
     pub fn kinetic_energy(&self) -> f64 {
         let n = self.n;
+        let (mut px, mut py) = (0.0, 0.0);
         let mut t = 0.0;
-        for j in 0..n {
-            for k in 0..n {
-                t += self.a[j * n + k] * self.sc(j, k).1 * self.phid[j] * self.phid[k];
-            }
+        for k in 0..n {
+            let v = self.phid[k];
+            let (c, s) = (self.cos[k], self.sin[k]);
+            t += self.a[k * n + k] * v * v + 2.0 * self.w[k] * v * (c * px + s * py);
+            px += self.len[k] * v * c;
+            py += self.len[k] * v * s;
         }
         0.5 * t
     }
 
-    /// Cholesky factorization of the assembled A (SPD). `false` if that failed.
+    /// Coriolis/centrifugal vector c(φ, φ̇) of the configured state in O(n) (the same as
+    /// `assemble`'s): c_j = Σ_k a_jk sin(φ_j − φ_k) φ̇_k² = e_j × Σ_k a_jk φ̇_k² e_k, and
+    /// Σ_k a_jk x_k = w_j Σ_{k<j} L_k x_k + L_j Σ_{k>j} w_k x_k (the k = j term is 0).
+    pub fn coriolis(&mut self) {
+        let n = self.n;
+        let (mut sx, mut sy) = (0.0, 0.0);
+        for j in (0..n).rev() {
+            // Suffix sums over k > j, first.
+            self.cvec[j] = self.len[j] * (self.sin[j] * sx - self.cos[j] * sy);
+            let v2 = self.phid[j] * self.phid[j];
+            sx += self.w[j] * v2 * self.cos[j];
+            sy += self.w[j] * v2 * self.sin[j];
+        }
+        let (mut px, mut py) = (0.0, 0.0);
+        for j in 0..n {
+            self.cvec[j] += self.w[j] * (self.sin[j] * px - self.cos[j] * py);
+            let v2 = self.phid[j] * self.phid[j];
+            px += self.len[j] * v2 * self.cos[j];
+            py += self.len[j] * v2 * self.sin[j];
+        }
+    }
+
+    /// LDLᵀ factorization of A(φ) of the configured state in O(n). Below the diagonal
+    /// A_jk = U_j·V_k with U_j = w_j e_j, V_k = L_k e_k (a semiseparable matrix of rank 2
+    /// plus its diagonal), and so is the unit factor: L_jk = U_j·g_k, with
+    ///   S_k = Σ_{i<k} d_i g_i g_iᵀ,  d_k = a_kk − U_k S_k U_kᵀ,  g_k = (V_k − S_k U_kᵀ)/d_k.
+    /// `false` if a pivot is not positive (A not numerically positive definite).
     pub fn factor_mass(&mut self) -> bool {
-        cholesky_factor(&mut self.amat, self.n)
+        let n = self.n;
+        let (mut s00, mut s01, mut s11) = (0.0, 0.0, 0.0);
+        for k in 0..n {
+            let (c, s) = (self.cos[k], self.sin[k]);
+            let (ux, uy) = (self.w[k] * c, self.w[k] * s);
+            let (su0, su1) = (s00 * ux + s01 * uy, s01 * ux + s11 * uy);
+            let d = self.a[k * n + k] - (ux * su0 + uy * su1);
+            if !(d > 0.0) || !d.is_finite() {
+                return false;
+            }
+            let g = [(self.len[k] * c - su0) / d, (self.len[k] * s - su1) / d];
+            self.ldl_d[k] = d;
+            self.ldl_g[k] = g;
+            s00 += d * g[0] * g[0];
+            s01 += d * g[0] * g[1];
+            s11 += d * g[1] * g[1];
+        }
+        true
+    }
+
+    /// `r ← A⁻¹ r` with the factors of `factor_mass`, O(n).
+    fn mass_solve(&self, r: &mut [f64]) {
+        let n = self.n;
+        // L z = r: z_k = r_k − U_k · Σ_{i<k} g_i z_i.
+        let (mut hx, mut hy) = (0.0, 0.0);
+        for k in 0..n {
+            let (ux, uy) = (self.w[k] * self.cos[k], self.w[k] * self.sin[k]);
+            let z = r[k] - (ux * hx + uy * hy);
+            let g = self.ldl_g[k];
+            hx += g[0] * z;
+            hy += g[1] * z;
+            r[k] = z / self.ldl_d[k];
+        }
+        // Lᵀ x = y: x_k = y_k − g_k · Σ_{j>k} U_j x_j.
+        let (mut tx, mut ty) = (0.0, 0.0);
+        for k in (0..n).rev() {
+            let g = self.ldl_g[k];
+            let x = r[k] - (g[0] * tx + g[1] * ty);
+            r[k] = x;
+            tx += self.w[k] * self.cos[k] * x;
+            ty += self.w[k] * self.sin[k] * x;
+        }
     }
 
     /// Tip force in φ: `out[j] ← ∂r_tip/∂φ_j · F = L_j (−F_x sin φ_j + F_y cos φ_j)`.
@@ -182,13 +263,13 @@ impl Chain {
     /// `r ← M̂⁻¹ Sᵀ... ` in the form needed: solves A y = r (factored A) in place, then
     /// turns φ-accelerations into θ-accelerations (y_j − y_{j−1}).
     pub fn solve_phi_to_theta(&self, r: &mut [f64]) {
-        cholesky_solve(&self.amat, self.n, r);
+        self.mass_solve(r);
         for j in (1..self.n).rev() {
             r[j] -= r[j - 1];
         }
     }
 
-    /// θ̈ for joint torques `tau` and tip force `f` (after `assemble` and `factor_mass`);
+    /// θ̈ for joint torques `tau` and tip force `f` (after `coriolis` and `factor_mass`);
     /// keeps φ̈ in `psi`.
     pub fn acceleration(&mut self, tau: &[f64], f: [f64; 2], thdd: &mut [f64]) {
         let n = self.n;
@@ -197,7 +278,9 @@ impl Chain {
             self.work[j] = tau[j] - next + self.len[j] * (-f[0] * self.sin[j] + f[1] * self.cos[j])
                 - self.cvec[j];
         }
-        cholesky_solve(&self.amat, n, &mut self.work);
+        let mut work = std::mem::take(&mut self.work);
+        self.mass_solve(&mut work);
+        self.work = work;
         self.psi.copy_from_slice(&self.work);
         thdd[0] = self.work[0];
         for j in 1..n {

@@ -56,7 +56,7 @@ impl Chain {
         }
     }
 
-    /// After `assemble`, `factor_mass` and `acceleration` at the same state: the blocks
+    /// After `factor_mass` and `acceleration` at the same state: the blocks
     /// `jt[j·n+m] = ∂θ̈_j/∂θ_m` and `jw[j·n+m] = ∂θ̈_j/∂θ̇_m` for joint torques
     /// τ_j = M_j − k_j (θ_j − θ_j⁰) − c_j θ̇_j (diagonal stiffness `k`, damping `c`)
     /// and tip force `f`. `bmat` and `col` are n×n and n workspace.
