@@ -89,6 +89,12 @@ pub struct Actuator {
     pub(super) cache_y: Vec<f64>,
     pub(super) cache_events: ClampEvents,
     // --- Jacobian blocks and factorizations (see system_jacobian.rs) ---
+    /// Whether the last `jacobian` could be evaluated (mass matrix positive definite).
+    pub(super) jac_ok: bool,
+    /// Weights and weighted column sums of J_QQ for the energy rows (n and 3n).
+    pub(super) ew: Vec<f64>,
+    pub(super) esum: Vec<f64>,
+    /// J_QQ as a dense matrix: `dense_jacobian` only (the solver's path is O(n)).
     pub(super) jqq: Vec<f64>,
     pub(super) jmq: Vec<f64>,
     pub(super) jmt: Vec<f64>,
@@ -100,8 +106,6 @@ pub struct Actuator {
     pub(super) xw: Vec<f64>,
     pub(super) mhat: Vec<f64>,
     pub(super) dtau: Vec<f64>,
-    pub(super) w1: Vec<f64>,
-    pub(super) piv1: Vec<usize>,
     pub(super) w2: Vec<f64>,
     pub(super) piv2: Vec<usize>,
     pub(super) c_fact: f64,
@@ -196,6 +200,9 @@ impl Actuator {
             cache_input: [0; 3],
             cache_y: vec![0.0; dim - ENERGIES],
             cache_events: ClampEvents::default(),
+            jac_ok: false,
+            ew: z.clone(),
+            esum: vec![0.0; 3 * n],
             jqq: nn.clone(),
             jmq: nn.clone(),
             jmt: nn.clone(),
@@ -206,8 +213,6 @@ impl Actuator {
             xw: nn.clone(),
             mhat: nn.clone(),
             dtau: z.clone(),
-            w1: nn.clone(),
-            piv1: vec![0; n],
             w2: nn.clone(),
             piv2: vec![0; n],
             c_fact: f64::NAN,
@@ -351,7 +356,7 @@ impl Actuator {
         } else {
             let omega = &y[2 * n..3 * n];
             self.chain.configure(theta, Some(omega));
-            self.chain.assemble();
+            self.chain.coriolis();
             self.chain.tip_force_theta(f_tip, &mut self.g_tip);
             for i in 0..n {
                 self.tau[i] =

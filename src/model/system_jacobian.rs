@@ -13,7 +13,7 @@
 //!  E  [ J_EQ  J_Eθ   J_Eω    0 ]
 //! ```
 //!
-//! W x = b is then solved by substitution with two n×n LU factorizations:
+//! W x = b is then solved by substitution:
 //! 1. (cI − J_QQ) x_Q = b_Q;
 //! 2. the θ rows give x_θ = (b_θ + x_ω)/c; putting that into the θ̇ rows leaves the Schur
 //!    complement (cI − J_ωω − J_ωθ/c) x_ω = b_ω + J_ωQ x_Q + J_ωθ b_θ/c
@@ -21,14 +21,17 @@
 //! 3. x_E = (b_E + J_EQ x_Q + J_Eθ x_θ + J_Eω x_ω)/c.
 //!
 //! J_QQ is dense (every cell current depends on every cell voltage through the node
-//! solve): each column is one tridiagonal solve (electrical.rs), O(n²) in all.
+//! solve), but J_QQ = g_s (A⁻¹R − I) D with A the tridiagonal node matrix, R bidiagonal and
+//! D diagonal (electrical.rs): so A (cI − J_QQ) is tridiagonal, and step 1 is O(n) (a
+//! tridiagonal factorization per `factorize`); the energy rows J_EQ = wᵀJ_QQ are one
+//! tridiagonal solve each. Only `dense_jacobian` forms J_QQ (n tridiagonal solves, O(n²)).
 //!
 //! The mechanical blocks are all M̂⁻¹ times something: J_ωQ = M̂⁻¹ diag(∂τ/∂Q),
 //! J_ωθ = M̂⁻¹X_θ, J_ωω = M̂⁻¹X_ω (mechanics_jacobian.rs). The solver's path never forms
 //! them: `jacobian` keeps ∂τ/∂Q, X_θ, X_ω and M̂ (O(n²), no solves), and step 2 is
 //! multiplied through by M̂:
 //!   (c M̂ − X_ω − X_θ/c) x_ω = M̂ b_ω + diag(∂τ/∂Q) x_Q + X_θ b_θ/c
-//! — the (M̂ + γhC + γ²h²K)-type matrix of SOLVER-NOTES, one n×n LU per `factorize`.
+//! — the (M̂ + γhC + γ²h²K)-type matrix of SOLVER-NOTES, the one n×n LU per `factorize`.
 //! `dense_jacobian` forms the explicit blocks by solves (O(n³)) for tests and importers.
 //! Nothing here allocates.
 
@@ -44,11 +47,11 @@ impl Actuator {
     pub(super) fn jacobian_impl(&mut self, t: f64, y: &[f64]) {
         let n = self.n;
         self.evaluate(t, y);
+        self.jac_ok = self.mass_ok;
         if !self.mass_ok {
-            self.jqq.iter_mut().for_each(|v| *v = f64::NAN);
             return;
         }
-        self.line.jacobian_qq(&mut self.jqq);
+        self.line.prepare_jacobian();
         self.chain
             .tip_force_theta_jacobian(self.f_tip, &mut self.gjac);
         let theta = &y[n..2 * n];
@@ -90,26 +93,28 @@ impl Actuator {
         let nc = self.ncol();
         let theta = &y[n..2 * n];
         self.je.iter_mut().for_each(|v| *v = 0.0);
+        // Σ_i w_i ∂i_i/∂Q_m for the weights 1, u_i and ½ k'_i Δ_i² (O(n) each).
+        let (s_in, rest) = self.esum.split_at_mut(n);
+        let (s_el, s_mod) = rest.split_at_mut(n);
+        self.ew.fill(1.0);
+        self.line.weighted_column_sums(&self.ew, s_in);
+        self.ew.copy_from_slice(&self.line.u);
+        self.line.weighted_column_sums(&self.ew, s_el);
+        for i in 0..n {
+            let d = theta[i] - self.theta0;
+            self.ew[i] = 0.5 * self.dk[i] * d * d;
+        }
+        self.line.weighted_column_sums(&self.ew, s_mod);
         let je = &mut self.je;
         let line = &self.line;
-        let jqq = &self.jqq;
         for m in 0..n {
-            let mut s_in = 0.0;
-            let mut s_el = 0.0;
-            let mut s_mod = 0.0;
-            for i in 0..n {
-                let d = theta[i] - self.theta0;
-                s_in += jqq[i * n + m];
-                s_el += line.u[i] * jqq[i * n + m];
-                s_mod += 0.5 * self.dk[i] * jqq[i * n + m] * d * d;
-            }
             let dm_ = theta[m] - self.theta0;
-            let r0 = self.u_in * s_in;
-            let r2 = s_el + line.i_cell[m] * line.du_dq[m];
+            let r0 = self.u_in * s_in[m];
+            let r2 = s_el[m] + line.i_cell[m] * line.du_dq[m];
             je[m] = r0;
             je[nc + m] = r0 - r2; // W_joule = U i − Σ u_i i_i exactly
             je[2 * nc + m] = r2;
-            je[6 * nc + m] = s_mod + 0.5 * self.d2k[m] * line.i_cell[m] * dm_ * dm_;
+            je[6 * nc + m] = s_mod[m] + 0.5 * self.d2k[m] * line.i_cell[m] * dm_ * dm_;
             je[6 * nc + n + m] = self.dk[m] * line.i_cell[m] * dm_;
         }
         if self.massless {
@@ -152,11 +157,10 @@ impl Actuator {
         if !(c.is_finite() && c != 0.0) {
             return false;
         }
-        let nn = n * n;
-        let (w1, jqq) = (&mut self.w1[..nn], &self.jqq[..nn]);
-        for (w, j) in w1.iter_mut().zip(jqq) {
-            *w = -j;
+        if !self.jac_ok || !self.line.factor_shifted(c) {
+            return false;
         }
+        let nn = n * n;
         let w2 = &mut self.w2[..nn];
         if self.massless {
             for (w, j) in w2.iter_mut().zip(&self.jmt[..nn]) {
@@ -174,15 +178,12 @@ impl Actuator {
                 *w = c * m - xw - xt * inv_c;
             }
         }
-        for i in 0..n {
-            w1[i * n + i] += c;
-            if self.massless {
+        if self.massless {
+            for i in 0..n {
                 w2[i * n + i] += c;
             }
         }
-        if !lu_factor(&mut self.w1, &mut self.piv1, n)
-            || !lu_factor(&mut self.w2, &mut self.piv2, n)
-        {
+        if !lu_factor(&mut self.w2, &mut self.piv2, n) {
             return false;
         }
         self.c_fact = c;
@@ -195,7 +196,7 @@ impl Actuator {
         let nc = self.ncol();
         // 1. Electrical block.
         self.x[..n].copy_from_slice(&b[..n]);
-        lu_solve(&self.w1, &self.piv1, n, &mut self.x[..n]);
+        self.line.solve_shifted(&mut self.x[..n]);
         // 2. Mechanical block through the n×n Schur complement.
         if self.massless {
             for i in 0..n {
@@ -296,6 +297,11 @@ impl Actuator {
         let dim = self.dim;
         let nc = self.ncol();
         self.jacobian_impl(t, y);
+        if self.mass_ok {
+            self.line.jacobian_qq(&mut self.jqq);
+        } else {
+            self.jqq.fill(f64::NAN);
+        }
         if !self.massless && self.mass_ok {
             // The explicit blocks J_ωQ = M̂⁻¹ diag(∂τ/∂Q), J_ωθ, J_ωθ̇ by solves (O(n³)):
             // only here; the solver's path uses the premultiplied form.
