@@ -189,7 +189,9 @@ fn per_call(mut f: impl FnMut()) -> f64 {
 }
 
 /// Cost of each OdeSystem call at a state of the default experiment (t = 2.5 s), and
-/// what a step of Rodas4 (6 RHS, 1 Jacobian, 1 LU, 6 solves) costs from them.
+/// what a step of Rodas4 (6 RHS, 1 Jacobian, 1 LU, 6 solves) costs from them. The
+/// Jacobian is timed as the solver calls it, right after the RHS at the same state (whose
+/// evaluation it reuses).
 fn costs() {
     println!("Cost per call at the state of the default experiment at t = 2.5 s (µs)");
     println!("| n | dim | RHS | Jacobian | factorize | solve | step from parts | measured step |");
@@ -212,7 +214,16 @@ fn costs() {
         let dim = act.dim();
         let mut f = vec![0.0; dim];
         let mut b = vec![0.0; dim];
-        let rhs = per_call(|| act.rhs(2.5, &y, &mut f));
+        // Alternate between two states: the model reuses an evaluation at bit-identical
+        // inputs and states (as at a step start), which is not the cost of a stage.
+        let mut y2 = y.clone();
+        y2[0] = y[0] * (1.0 + 1e-12) + 1e-300;
+        let mut flip = false;
+        let rhs = per_call(|| {
+            flip = !flip;
+            act.rhs(2.5, if flip { &y2 } else { &y }, &mut f)
+        });
+        act.rhs(2.5, &y, &mut f);
         let jac = per_call(|| act.jacobian(2.5, &y));
         let lu = per_call(|| {
             act.factorize(1e4);

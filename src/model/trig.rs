@@ -72,11 +72,28 @@ mod tests {
 
     #[test]
     fn relative_accuracy_near_zero_and_quadrant_ends() {
-        for x in [1e-300, 1e-8, -3e-5, 0.1, 0.785, 0.786, 1.57, 1.5708, 3.14159, 1e4 + 0.3] {
+        for x in [
+            1e-300,
+            1e-8,
+            -3e-5,
+            0.1,
+            0.785,
+            0.786,
+            1.57,
+            std::f64::consts::FRAC_PI_2 + 3e-6,
+            std::f64::consts::PI - 1e-6,
+            1e4 + 0.3,
+        ] {
             let (s, c) = sin_cos(x);
             let (s0, c0) = x.sin_cos();
-            assert!(ulps(s, s0) <= 2.0 || (s - s0).abs() <= 2.0 * f64::EPSILON, "{x}");
-            assert!(ulps(c, c0) <= 2.0 || (c - c0).abs() <= 2.0 * f64::EPSILON, "{x}");
+            assert!(
+                ulps(s, s0) <= 2.0 || (s - s0).abs() <= 2.0 * f64::EPSILON,
+                "{x}"
+            );
+            assert!(
+                ulps(c, c0) <= 2.0 || (c - c0).abs() <= 2.0 * f64::EPSILON,
+                "{x}"
+            );
         }
         assert_eq!(sin_cos(0.0), (0.0, 1.0));
         let (s, c) = sin_cos(f64::NAN);
