@@ -1,0 +1,217 @@
+"""Run a list of RunSpecs serially or on Dask distributed.
+
+On Dask, every worker gets the FMU's bytes once, through a worker plugin
+(:class:`FmuPlugin`): it writes them into the worker's local directory, extracts the FMU
+once, and keeps one :class:`~trilayer_sweep.fmu.FmuRunner` (one FMU instance) per worker
+thread, reused through ``fmi2Reset`` for every run it gets; ``teardown`` frees the instances
+and deletes the files. So a cluster whose workers cannot see the submitting machine's disk
+needs nothing but ``--scheduler tcp://host:port`` (and this package importable there, which
+:func:`run_study` arranges by uploading it).
+
+A failed run, including one whose worker died, becomes a row with ``status = 'failed'`` and
+the message; it never stops the study.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import sys
+import tempfile
+import threading
+import time
+import zipfile
+from pathlib import Path
+
+from .fmu import FmuRunner, RunSpec
+
+try:
+    from distributed.diagnostics.plugin import WorkerPlugin
+except ImportError:  # serial use works without dask
+    WorkerPlugin = object
+
+
+class FmuPlugin(WorkerPlugin):
+    """Per-worker FMU: extracted once, one instance per worker thread, freed at teardown."""
+
+    def __init__(self, fmu_bytes: bytes, fmu_name: str):
+        self.fmu_bytes = fmu_bytes
+        self.fmu_name = fmu_name
+        self.digest = hashlib.sha256(fmu_bytes).hexdigest()[:16]
+        self.name = f"trilayer-fmu-{self.digest}"
+
+    def setup(self, worker=None):
+        base = getattr(worker, "local_directory", None) or tempfile.gettempdir()
+        self.dir = tempfile.mkdtemp(prefix="trilayer_", dir=base)
+        self.path = os.path.join(self.dir, self.fmu_name)
+        with open(self.path, "wb") as f:
+            f.write(self.fmu_bytes)
+        self.unzip_dir = os.path.join(self.dir, "unzipped")
+        from fmpy import extract
+
+        extract(self.path, unzipdir=self.unzip_dir)
+        self.runners: dict[int, FmuRunner] = {}
+        self.lock = threading.Lock()
+
+    def runner(self) -> FmuRunner:
+        tid = threading.get_ident()
+        with self.lock:
+            r = self.runners.get(tid)
+            if r is None:
+                # the extracted tree is shared read-only by this worker's instances
+                r = FmuRunner(self.path, unzip_dir=self.unzip_dir, instance_name=f"trilayer-{tid}")
+                self.runners[tid] = r
+            return r
+
+    def teardown(self, worker=None):
+        for r in getattr(self, "runners", {}).values():
+            r.close()
+        self.runners = {}
+        shutil.rmtree(getattr(self, "dir", ""), ignore_errors=True)
+
+
+def _run_on_worker(spec: RunSpec, plugin_name: str) -> dict:
+    from distributed import get_worker
+
+    plugin = get_worker().plugins[plugin_name]
+    return plugin.runner().run_safe(spec)
+
+
+def _package_zip() -> str:
+    """This package as a zip, for ``Client.upload_file`` (workers put it on sys.path)."""
+    pkg = Path(__file__).resolve().parent
+    fd, path = tempfile.mkstemp(prefix="trilayer_sweep_", suffix=".zip")
+    os.close(fd)
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as z:
+        for p in sorted(pkg.rglob("*.py")):
+            z.write(p, arcname=str(Path(pkg.name) / p.relative_to(pkg)))
+    return path
+
+
+class Progress:
+    """A one-line text progress bar on stderr (redrawn in place on a terminal, every 10 %
+    otherwise): done/total, failures, runs per second, time left."""
+
+    def __init__(self, total: int, enabled: bool = True, stream=None):
+        self.total, self.enabled = total, enabled and total > 0
+        self.stream = stream or sys.stderr
+        self.done = self.failed = 0
+        self.t0 = time.perf_counter()
+        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self._last_decile = -1
+
+    def update(self, failed: bool):
+        self.done += 1
+        self.failed += int(failed)
+        if not self.enabled:
+            return
+        decile = (10 * self.done) // self.total
+        if not self.tty and decile == self._last_decile and self.done != self.total:
+            return
+        self._last_decile = decile
+        el = time.perf_counter() - self.t0
+        rate = self.done / el if el > 0 else 0.0
+        left = (self.total - self.done) / rate if rate > 0 else float("nan")
+        w = 30
+        fill = int(w * self.done / self.total)
+        line = (f"[{'#' * fill}{'.' * (w - fill)}] {self.done}/{self.total} runs, "
+                f"{self.failed} failed, {rate:.2f} runs/s, {left:.0f} s left")
+        if self.tty:
+            self.stream.write("\r" + line + ("\n" if self.done == self.total else ""))
+        else:
+            self.stream.write(line + "\n")
+        self.stream.flush()
+
+
+def run_serial(fmu_path, runs: list[RunSpec], progress: bool = True) -> tuple[list[dict], dict]:
+    """All runs in this process with one FMU instance. Returns (rows, series by run_id)."""
+    bar = Progress(len(runs), progress)
+    rows, series = [], {}
+    with FmuRunner(fmu_path) as r:
+        for spec in runs:
+            out = r.run_safe(spec)
+            rows.append(out["row"])
+            if out["series"] is not None:
+                series[spec.run_id] = out["series"]
+            bar.update(out["row"]["status"] != "ok")
+    return rows, series
+
+
+def make_client(scheduler: str | None = None, workers: int | None = None, upload: bool = True):
+    """A Client on an existing scheduler, or on a new LocalCluster with one single-threaded
+    worker process per core (the FMU instance of a worker is used by one thread)."""
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        client = Client(scheduler)
+        if upload:
+            z = _package_zip()
+            try:
+                client.upload_file(z)
+            finally:
+                os.unlink(z)
+        return client
+    n = workers or os.cpu_count() or 1
+    cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=40)
+    return Client(cluster)
+
+
+def close_client(client):
+    cluster = getattr(client, "cluster", None)
+    client.close()
+    if cluster is not None:
+        cluster.close()
+
+
+def register_fmu(client, fmu_path) -> str:
+    data = Path(fmu_path).read_bytes()
+    plugin = FmuPlugin(data, Path(fmu_path).name)
+    client.register_plugin(plugin, name=plugin.name)
+    return plugin.name
+
+
+def run_dask(client, fmu_path, runs: list[RunSpec], progress: bool = True,
+             plugin_name: str | None = None) -> tuple[list[dict], dict]:
+    """All runs on the client's cluster; results in run_id order."""
+    from distributed import as_completed
+
+    name = plugin_name or register_fmu(client, fmu_path)
+    futures = client.map(_run_on_worker, runs, plugin_name=name, pure=False)
+    by_key = {f.key: spec for f, spec in zip(futures, runs)}
+    bar = Progress(len(runs), progress)
+    rows, series = [], {}
+    for fut in as_completed(futures):
+        spec = by_key[fut.key]
+        try:
+            out = fut.result()
+        except BaseException as exc:  # the worker died (KilledWorker) or the task errored
+            out = {"row": {"run_id": spec.run_id, **spec.factors, "status": "failed",
+                           "message": f"{type(exc).__name__}: {exc}"}, "series": None}
+        rows.append(out["row"])
+        if out["series"] is not None:
+            series[spec.run_id] = out["series"]
+        bar.update(out["row"].get("status") != "ok")
+        fut.release()
+    rows.sort(key=lambda r: r["run_id"])
+    return rows, series
+
+
+def run_study(fmu_path, runs: list[RunSpec], scheduler: str | None = None,
+              workers: int | None = None, serial: bool = False, progress: bool = True,
+              client=None) -> tuple[list[dict], dict]:
+    """Run a study: serially, on a given client, on ``scheduler``, or on a new LocalCluster."""
+    if serial:
+        return run_serial(fmu_path, runs, progress)
+    if client is not None:
+        return run_dask(client, fmu_path, runs, progress)
+    c = make_client(scheduler, workers)
+    try:
+        return run_dask(c, fmu_path, runs, progress)
+    finally:
+        close_client(c)
+
+
+__all__ = ["FmuPlugin", "run_study", "run_serial", "run_dask", "make_client", "close_client",
+           "register_fmu", "Progress"]
