@@ -255,7 +255,7 @@ def communication_grid(drive, t_end: float, dt: float, t_fine_from: float = 0.0,
 
 
 def input_table(drive, t_end: float, dt: float) -> np.ndarray:
-    """The drive as an FMPy input array (structured, fields 'time' and 'U'), with repeated
+    """The drive as an FMPy input array (structured: time, U, F_tip_x, F_tip_y), with repeated
     time stamps at jumps: the form ``fmpy.simulate_fmu(input=...)`` expects."""
     jumps, kinks = drive.events(t_end)
     ts = sorted(set(list(np.arange(0.0, t_end, dt)) + [t_end] + kinks))
@@ -270,4 +270,6 @@ def input_table(drive, t_end: float, dt: float) -> np.ndarray:
             ji += 1
         if not any(abs(t - r[0]) < 1e-12 for r in rows[-2:]):
             rows.append((t, drive.value(t)))
-    return np.array(rows, dtype=[("time", np.float64), ("U", np.float64)])
+    # the tip force inputs too (held at 0), so that FMPy does not warn about missing inputs
+    return np.array([(t, u, 0.0, 0.0) for t, u in rows],
+                    dtype=[("time", np.float64), ("U", np.float64), ("F_tip_x", np.float64), ("F_tip_y", np.float64)])
