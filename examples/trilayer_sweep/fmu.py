@@ -135,6 +135,31 @@ class RunSpec:
         return min(T / 200.0, 0.01) if T else 0.01
 
 
+# FMPy's logger proxy keeps ONE Python logger in a process-wide global (the last one
+# registered), so every instance in a process shares one callback: it routes each message
+# to the log of the runner whose instance name the FMU passes.
+_LOGS: dict[bytes, list] = {}
+_LOGGER = None
+
+
+def _dispatch_log(_env, instance_name, status, _category, message):
+    try:
+        log = _LOGS.get(instance_name)
+        if log is not None:
+            log.append((int(status), message.decode("utf-8", "replace")))
+    except Exception:  # a logger must never raise into C
+        pass
+
+
+def _logger_callback():
+    global _LOGGER
+    if _LOGGER is None:
+        from fmpy.fmi2 import fmi2CallbackLoggerTYPE
+
+        _LOGGER = fmi2CallbackLoggerTYPE(_dispatch_log)
+    return _LOGGER
+
+
 class FmiRunError(RuntimeError):
     pass
 
@@ -147,8 +172,14 @@ class FmuRunner:
 
         self.info = FmuInfo(fmu_path)
         self._own_dir = unzip_dir is None
-        self.unzip_dir = extract(str(self.info.path), unzipdir=unzip_dir or tempfile.mkdtemp(prefix="trilayer_fmu_"))
-        self.instance_name = instance_name
+        if unzip_dir is not None and os.path.isfile(os.path.join(unzip_dir, "modelDescription.xml")):
+            # already extracted (a worker's shared tree): never rewrite a shared library that
+            # another instance of this process has loaded — that is a SIGBUS
+            self.unzip_dir = unzip_dir
+        else:
+            self.unzip_dir = extract(str(self.info.path), unzipdir=unzip_dir or tempfile.mkdtemp(prefix="trilayer_fmu_"))
+        # unique in the process: log messages are routed to their runner by instance name
+        self.instance_name = f"{instance_name}-{os.getpid()}-{id(self):x}"
         self.log: list[tuple[int, str]] = []
         self._slave = None
         self._fresh = False
@@ -156,23 +187,16 @@ class FmuRunner:
 
     # -- instance lifetime ----------------------------------------------------------
     def _instantiate(self):
+        from fmpy.fmi1 import calloc, free
         from fmpy.fmi2 import (
             FMU2Slave,
             fmi2CallbackAllocateMemoryTYPE,
             fmi2CallbackFreeMemoryTYPE,
             fmi2CallbackFunctions,
-            fmi2CallbackLoggerTYPE,
         )
-        from fmpy.fmi1 import calloc, free
-
-        def logger(_env, _name, status, _category, message):
-            try:
-                self.log.append((int(status), message.decode("utf-8", "replace")))
-            except Exception:  # a logger must never raise into C
-                pass
 
         cb = fmi2CallbackFunctions()
-        cb.logger = fmi2CallbackLoggerTYPE(logger)
+        cb.logger = _logger_callback()
         cb.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
         cb.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
         try:  # FMPy's native proxy formats the printf-style message before Python sees it
@@ -182,7 +206,7 @@ class FmuRunner:
         except Exception:
             pass
         self._callbacks = cb  # keep alive as long as the instance
-        self._logger_fn = logger
+        _LOGS[self.instance_name.encode("utf-8")] = self.log
         slave = FMU2Slave(
             guid=self.info.guid,
             unzipDirectory=self.unzip_dir,
@@ -195,6 +219,7 @@ class FmuRunner:
 
     def close(self):
         """Free the instance, unload the library, remove the extracted files."""
+        _LOGS.pop(self.instance_name.encode("utf-8"), None)
         if self._slave is not None:
             try:
                 self._slave.freeInstance()

@@ -14,68 +14,16 @@ the message; it never stops the study.
 
 from __future__ import annotations
 
-import hashlib
 import os
-import shutil
 import sys
 import tempfile
-import threading
 import time
 import zipfile
 from pathlib import Path
 
 from .fmu import FmuRunner, RunSpec
 
-try:
-    from distributed.diagnostics.plugin import WorkerPlugin
-except ImportError:  # serial use works without dask
-    WorkerPlugin = object
-
-
-class FmuPlugin(WorkerPlugin):
-    """Per-worker FMU: extracted once, one instance per worker thread, freed at teardown."""
-
-    def __init__(self, fmu_bytes: bytes, fmu_name: str):
-        self.fmu_bytes = fmu_bytes
-        self.fmu_name = fmu_name
-        self.digest = hashlib.sha256(fmu_bytes).hexdigest()[:16]
-        self.name = f"trilayer-fmu-{self.digest}"
-
-    def setup(self, worker=None):
-        base = getattr(worker, "local_directory", None) or tempfile.gettempdir()
-        self.dir = tempfile.mkdtemp(prefix="trilayer_", dir=base)
-        self.path = os.path.join(self.dir, self.fmu_name)
-        with open(self.path, "wb") as f:
-            f.write(self.fmu_bytes)
-        self.unzip_dir = os.path.join(self.dir, "unzipped")
-        from fmpy import extract
-
-        extract(self.path, unzipdir=self.unzip_dir)
-        self.runners: dict[int, FmuRunner] = {}
-        self.lock = threading.Lock()
-
-    def runner(self) -> FmuRunner:
-        tid = threading.get_ident()
-        with self.lock:
-            r = self.runners.get(tid)
-            if r is None:
-                # the extracted tree is shared read-only by this worker's instances
-                r = FmuRunner(self.path, unzip_dir=self.unzip_dir, instance_name=f"trilayer-{tid}")
-                self.runners[tid] = r
-            return r
-
-    def teardown(self, worker=None):
-        for r in getattr(self, "runners", {}).values():
-            r.close()
-        self.runners = {}
-        shutil.rmtree(getattr(self, "dir", ""), ignore_errors=True)
-
-
-def _run_on_worker(spec: RunSpec, plugin_name: str) -> dict:
-    from distributed import get_worker
-
-    plugin = get_worker().plugins[plugin_name]
-    return plugin.runner().run_safe(spec)
+from .worker import FmuPlugin, run_on_worker
 
 
 def _package_zip() -> str:
@@ -144,6 +92,14 @@ def make_client(scheduler: str | None = None, workers: int | None = None, upload
     from distributed import Client, LocalCluster
 
     if scheduler:
+        import cloudpickle
+
+        from . import worker
+
+        # the plugin and the task function travel by value, so that a worker can unpickle
+        # them before the uploaded package is on its sys.path (plugins are replayed
+        # concurrently when a worker (re)starts)
+        cloudpickle.register_pickle_by_value(worker)
         client = Client(scheduler)
         if upload:
             z = _package_zip()
@@ -178,7 +134,7 @@ def run_dask(client, fmu_path, runs: list[RunSpec], progress: bool = True,
     from distributed import as_completed
 
     name = plugin_name or register_fmu(client, fmu_path)
-    futures = client.map(_run_on_worker, runs, plugin_name=name, pure=False)
+    futures = client.map(run_on_worker, runs, plugin_name=name, pure=False)
     by_key = {f.key: spec for f, spec in zip(futures, runs)}
     bar = Progress(len(runs), progress)
     rows, series = [], {}
