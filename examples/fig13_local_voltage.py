@@ -25,7 +25,7 @@ V = [f"v[{k}]" for k in range(11)]
 def main(argv=None):
     a = parser(__doc__.splitlines()[0]).parse_args(argv)
     fmu, out = setup(a)
-    t_step = 0.5 if a.quick else 2.0
+    t_step = 2.0  # cheap either way; the line needs ~3 τ_L to charge uniformly
     f_ramp = 0.5 if a.quick else 0.1
     with FmuRunner(fmu) as r:
         step = r.run(RunSpec(drive=Drive("step", 2.2), t_end=t_step, dt=t_step / 1000, record=tuple(V)))["series"]
