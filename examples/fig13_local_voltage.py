@@ -52,6 +52,14 @@ def main(argv=None):
             k = int(np.argmin(np.abs(ts - tq)))
             num[f"step_v1_over_U_at_{tq:g}s"] = float(step["v[1]"][k] / step["U"][k])
             num[f"step_v9_over_U_at_{tq:g}s"] = float(step["v[9]"][k] / step["U"][k])
+    # the paper does not give its ramp rate: the tip drop at the positive peak for a few
+    # triangle frequencies shows which rate gives its "around 7 %"
+    rates = (0.05, 0.1) if a.quick else (0.01, 0.02, 0.05, 0.1, 0.2)
+    with FmuRunner(fmu) as r:
+        for fr in rates:
+            s = r.run(RunSpec(drive=Drive("triangle", 2.2, fr), t_end=0.5 / fr, dt=0.002 / fr, record=("v[9]",)))["series"]
+            m = s["U"] > 0
+            num[f"ramp_drop_peak_pos_at_{fr:g}Hz"] = float(1 - s["v[9]"][m].max() / s["U"][m].max())
     write_json(out / "fig13_numbers.json", num)
 
     fig, axs = plt.subplots(1, 2, figsize=(10, 4))

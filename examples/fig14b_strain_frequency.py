@@ -14,7 +14,7 @@ from trilayer_sweep import Drive, FmuInfo, Resolver, build_runs, parse_factor, r
 from trilayer_sweep.design import with_run_ids
 from trilayer_sweep.table import column
 
-FREQS = "0.05,0.1,0.2,0.5,1,2,3,5,7,8,9,9.5,10,10.5,11,12,13,15"
+FREQS = "0.05,0.1,0.2,0.5,1,2,3,5,7,8,9,9.5,10,10.25,10.5,10.75,11,11.25,11.5,12,13,15"
 CASES = [("ζ = 0.039", {"zeta": 0.039, "massless": False}), ("ζ = 0.39", {"zeta": 0.39, "massless": False}),
          ("ζ = 3.9", {"zeta": 3.9, "massless": False}), ("mass removed (ζ = 0.39)", {"zeta": 0.39, "massless": True})]
 

@@ -57,7 +57,9 @@ def main(argv=None):
     num = {"drive": f"square 2 Vpp {f:g} Hz", "first_half_period_from_rest": fractions(s, 0, j_half),
            "half_period_periodic_state": fractions(s, j_a, len(t) - 1),
            "y_tip_range_mm": [float(1e3 * s["y_tip"][t >= 0.5 * T].min()), float(1e3 * s["y_tip"][t >= 0.5 * T].max())],
-           "theta_tip_range_rad": [float(s["theta_tip"].min()), float(s["theta_tip"].max())]}
+           "theta_tip_range_rad": [float(s["theta_tip"].min()), float(s["theta_tip"].max())],
+           "E_kin_peak_J": float(s["E_kin"][half].max()),
+           "E_kin_peak_time_s": float(t[half][np.argmax(s["E_kin"][half])])}
     write_json(out / "fig17_18_numbers.json", num)
     write_csv(out / "fig17_18_energy.csv", {"time_s": t[half], **{f"{k}_J": s[k][half] for k in EL + MECH}},
               f"Figs. 17-18: energies over the first half period of a square 2 Vpp {f:g} Hz drive, from rest")

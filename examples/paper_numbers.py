@@ -73,10 +73,22 @@ def main(argv=None):
         rows = [r for r in read_table(t14) if r["status"] == "ok"]
         cases = sorted({r["case"] for r in rows})
         by = {cse: sorted([(r["freq"], r["strain_diff"]) for r in rows if r["case"] == cse]) for cse in cases}
-        num["fig14b_peak"] = {cse: max(v, key=lambda x: x[1]) for cse, v in by.items()}
+        # the resonance peak: the largest strain difference at 1 Hz and above
+        num["fig14b_peak_above_1Hz"] = {cse: max([x for x in v if x[0] >= 1], key=lambda x: x[1], default=None)
+                                        for cse, v in by.items()}
         ref = dict(by.get("ζ = 0.39", []))
         num["fig14b_ratio_to_zeta039"] = {
             cse: {f: sd / ref[f] for f, sd in v if f in ref and ref[f] > 0} for cse, v in by.items()}
+    t16 = out / "fig16_sensitivity.csv"
+    if t16.is_file():
+        rows = [r for r in read_table(t16) if r["status"] == "ok"]
+        sens = {}
+        for f in sorted({r["freq"] for r in rows}):
+            at = [r for r in rows if r["freq"] == f]
+            nom = next(r["strain_diff"] for r in at if r["varied"] == "nominal")
+            sens[f"{f:g} Hz"] = {"nominal": nom, **{f"{r['varied']}={r[r['varied']]:g}": r["strain_diff"] / nom - 1
+                                                  for r in at if r["varied"] != "nominal"}}
+        num["fig16_relative_change"] = sens
     write_json(out / "paper_numbers.json", num)
     (out / "paper_numbers.md").write_text(markdown(num))
     return num
