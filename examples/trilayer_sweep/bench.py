@@ -30,16 +30,18 @@ def bench(fmu_path, runs: int = 8, repeats: int = 3, workers: int | None = None,
         first = r.run_safe(experiment())
         if first["row"]["status"] != "ok":
             raise RuntimeError(f"the benchmark run fails: {first['row']['message']}")
-        rates = []
+        rates, walls = [], []
         for _ in range(repeats):
             t0 = time.perf_counter()
             for s in specs:
                 row = r.run_safe(s)["row"]
                 if row["status"] != "ok":
                     raise RuntimeError(row["message"])
+                walls.append(row["wall_s"])
             rates.append(runs / (time.perf_counter() - t0))
     res["serial_runs_per_s"] = statistics.median(rates)
     res["serial_all"] = rates
+    res["serial_run_s"] = statistics.median(walls)
     res["n_steps"] = first["row"]["n_steps"]
 
     t0 = time.perf_counter()
@@ -50,7 +52,7 @@ def bench(fmu_path, runs: int = 8, repeats: int = 3, workers: int | None = None,
         run_dask(client, fmu_path, [experiment(k) for k in range(nw)], progress=False, plugin_name=name)
         res["cluster_startup_s"] = time.perf_counter() - t0
         res["workers"] = nw
-        rates = []
+        rates, walls = [], []
         for _ in range(repeats):
             t1 = time.perf_counter()
             rows, _s = run_dask(client, fmu_path, specs, progress=False, plugin_name=name)
@@ -58,8 +60,10 @@ def bench(fmu_path, runs: int = 8, repeats: int = 3, workers: int | None = None,
             if bad:
                 raise RuntimeError(bad[0]["message"])
             rates.append(runs / (time.perf_counter() - t1))
+            walls += [r["wall_s"] for r in rows]
         res["cluster_runs_per_s"] = statistics.median(rates)
         res["cluster_all"] = rates
+        res["cluster_run_s"] = statistics.median(walls)
     finally:
         close_client(client)
 
@@ -69,6 +73,9 @@ def bench(fmu_path, runs: int = 8, repeats: int = 3, workers: int | None = None,
         f"(all: {', '.join(f'{x:.2f}' for x in res['serial_all'])})")
     out(f"  Dask, {res['workers']} workers:              {res['cluster_runs_per_s']:8.2f} runs/s   "
         f"(all: {', '.join(f'{x:.2f}' for x in res['cluster_all'])})")
+    out(f"  median time of one run inside its process: serial {1e3 * res['serial_run_s']:.0f} ms, "
+        f"on a worker {1e3 * res['cluster_run_s']:.0f} ms")
+    out(f"  load average now {os.getloadavg()[0]:.2f}")
     out(f"  speed-up {res['cluster_runs_per_s'] / res['serial_runs_per_s']:.2f}x on {os.cpu_count()} cores; "
         f"cluster start-up + warm-up {res['cluster_startup_s']:.1f} s")
     return res

@@ -123,6 +123,8 @@ def test_reused_instance_gives_the_same_numbers_as_a_fresh_one(fmu):
     with FmuRunner(fmu) as r:
         first = r.run(spec)["series"]
         r.run(RunSpec(params={"n": 5, "zeta": 3.9}, drive=Drive("sine", 1.0, 2.0), t_end=1.0))
+        bad = r.run_safe(RunSpec(params={"h_S": -1e-5}, drive=Drive("square", 2.2, 1.0), t_end=1.0))["row"]
+        assert bad["status"] == "failed" and "h_S" in bad["message"], bad["message"]
         again = r.run(spec)["series"]
     assert np.array_equal(first["time"], again["time"])
     for k in ("i", "strain", "W_in", "E_pot"):
@@ -154,7 +156,7 @@ def test_study_on_two_workers_records_the_failed_run(fmu, tmp_path):
     assert [r["run_id"] for r in rows] == list(range(4))
     bad = [r for r in rows if r["L"] < 0]
     good = [r for r in rows if r["L"] > 0]
-    assert all(r["status"] == "failed" and r["message"] for r in bad)
+    assert len(bad) == 2 and all(r["status"] == "failed" and "parameter L" in r["message"] for r in bad)
     assert all(r["status"] == "ok" and r["message"] == "" for r in good), [r["message"] for r in good]
     for r in good:
         assert 0 < r["strain_diff"] < 0.1
