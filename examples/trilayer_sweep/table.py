@@ -42,6 +42,8 @@ def _column_values(rows, col):
     kinds = {type(v) for v in vals if v is not None}
     if kinds == {bool}:
         return vals
+    if kinds == {int} and None not in vals:
+        return vals
     if kinds and kinds <= {int, float}:
         return [float("nan") if v is None else float(v) for v in vals]
     return [None if v is None else str(v) for v in vals]

@@ -191,3 +191,12 @@ def test_command_line_writes_a_table(fmu, tmp_path):
     assert sd["square"] > sd["sine"] > 0 and sd["square"] > sd["triangle"] > 0
     series = read_table(out.with_name("cli_series.csv"))
     assert {int(r["run_id"]) for r in series} == {0, 1, 2} and "v[9]" in series[0]
+
+
+def test_parquet_table_when_pyarrow_is_installed(tmp_path):
+    pytest.importorskip("pyarrow")  # optional: without it the tool writes CSV
+    rows = [{"run_id": 0, "status": "ok", "strain_diff": 0.01, "n": 3, "massless": False},
+            {"run_id": 1, "status": "failed", "message": "parameter L: must be positive", "n": 5, "massless": True}]
+    back = read_table(write_table(rows, tmp_path / "t.parquet"))
+    assert [r["run_id"] for r in back] == [0, 1] and back[1]["message"].startswith("parameter L")
+    assert back[0]["strain_diff"] == 0.01 and math.isnan(back[1]["strain_diff"])
