@@ -12,7 +12,6 @@ import csv
 import json
 import os
 import sys
-import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -90,18 +89,6 @@ def save(fig, path: Path, dpi: int = 110) -> Path:
 
 def study_kwargs(args) -> dict:
     return {"scheduler": args.scheduler, "workers": args.workers, "serial": args.serial}
-
-
-class Timer:
-    def __init__(self, name):
-        self.name = name
-
-    def __enter__(self):
-        self.t0 = time.perf_counter()
-        return self
-
-    def __exit__(self, *exc):
-        print(f"{self.name}: {time.perf_counter() - self.t0:.1f} s", file=sys.stderr)
 
 
 def failed_rows(rows):
