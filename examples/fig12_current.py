@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from paper_common import parser, plt, save, setup, write_csv, write_json
-from trilayer_sweep import Drive, FmuRunner, RunSpec, Sequence
+from paper_common import Experiments, parser, plt, save, setup, write_csv, write_json
+from trilayer_sweep import Drive, RunSpec, Sequence
 
 
 def main(argv=None):
@@ -27,7 +27,7 @@ def main(argv=None):
     drive = Sequence(parts=(Drive("triangle", 2.2, f), Drive("square", 2.2, f)), durations=(T, 2 * T))
     t_end = 3 * T
     res = {}
-    with FmuRunner(fmu) as r:
+    with Experiments(fmu, a.driver) as r:
         for n in (5, 1):
             res[n] = r.run(RunSpec(params={"n": n}, drive=drive, t_end=t_end, dt=T / 1000))["series"]
     t = res[5]["time"]

@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from paper_common import parser, plt, save, setup, write_csv, write_json
-from trilayer_sweep import Drive, FmuRunner, RunSpec
+from paper_common import Experiments, parser, plt, save, setup, write_csv, write_json
+from trilayer_sweep import Drive, RunSpec
 
 V = [f"v[{k}]" for k in range(11)]
 
@@ -27,7 +27,7 @@ def main(argv=None):
     fmu, out = setup(a)
     t_step = 2.0  # cheap either way; the line needs ~3 τ_L to charge uniformly
     f_ramp = 0.5 if a.quick else 0.1
-    with FmuRunner(fmu) as r:
+    with Experiments(fmu, a.driver) as r:
         step = r.run(RunSpec(drive=Drive("step", 2.2), t_end=t_step, dt=t_step / 1000, record=tuple(V)))["series"]
         ramp = r.run(RunSpec(drive=Drive("triangle", 2.2, f_ramp), t_end=1.0 / f_ramp,
                              dt=0.002 / f_ramp, record=tuple(V)))["series"]
@@ -55,7 +55,7 @@ def main(argv=None):
     # the paper does not give its ramp rate: the tip drop at the positive peak for a few
     # triangle frequencies shows which rate gives its "around 7 %"
     rates = (0.05, 0.1) if a.quick else (0.01, 0.02, 0.05, 0.1, 0.2)
-    with FmuRunner(fmu) as r:
+    with Experiments(fmu, a.driver) as r:
         for fr in rates:
             s = r.run(RunSpec(drive=Drive("triangle", 2.2, fr), t_end=0.5 / fr, dt=0.002 / fr, record=("v[9]",)))["series"]
             m = s["U"] > 0

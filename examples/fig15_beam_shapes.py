@@ -12,8 +12,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from paper_common import parser, plt, save, setup, write_csv
-from trilayer_sweep import Drive, FmuRunner, RunSpec
+from paper_common import Experiments, parser, plt, save, setup, write_csv
+from trilayer_sweep import Drive, RunSpec
 
 SX = [f"shape_x[{k}]" for k in range(11)]
 SY = [f"shape_y[{k}]" for k in range(11)]
@@ -26,7 +26,7 @@ def main(argv=None):
     T = 1.0 / f
     t_rev = 1.5 * T  # the third reversal, + → −
     after = np.array([0.0, 1.0, 3.0, 5.0]) * (0.1 / f)  # quick: the same instants in drive phase
-    with FmuRunner(fmu) as r:
+    with Experiments(fmu, a.driver) as r:
         s = r.run(RunSpec(drive=Drive("square", 2.2, f), t_end=2 * T, dt=T / 1000, record=tuple(SX + SY),
                           keep_series=True))["series"]
     t = s["time"]

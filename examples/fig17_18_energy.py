@@ -15,8 +15,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from paper_common import parser, plt, save, setup, write_csv, write_json
-from trilayer_sweep import Drive, FmuRunner, RunSpec
+from paper_common import Experiments, parser, plt, save, setup, write_csv, write_json
+from trilayer_sweep import Drive, RunSpec
 
 EL = ("W_in", "W_joule", "E_el")
 MECH = ("W_act", "E_pot", "E_kin", "W_damp", "W_mod")
@@ -48,7 +48,7 @@ def main(argv=None):
     fmu, out = setup(a)
     f = 0.5 if a.quick else 0.1
     T = 1.0 / f
-    with FmuRunner(fmu) as r:
+    with Experiments(fmu, a.driver) as r:
         s = r.run(RunSpec(drive=Drive("square", 2.0, f), t_end=1.5 * T, dt=T / 5000, keep_series=True))["series"]
     t = s["time"]
     half = t <= 0.5 * T + 1e-9

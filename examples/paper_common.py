@@ -36,6 +36,10 @@ def parser(description: str, study: bool = False) -> argparse.ArgumentParser:
     p.add_argument("--fmu", default=None, help="FMU file (default $TRILAYER_FMU or target/fmu/TrilayerActuator.fmu)")
     p.add_argument("--out", default=str(DEFAULT_OUT), help="output folder for PNG and CSV (default out/examples)")
     p.add_argument("--quick", action="store_true", help="a cut-down version (CI): fewer points, shorter runs")
+    if not study:
+        p.add_argument("--driver", choices=("runner", "fmpy"), default="runner",
+                       help="runner: one reused FMU2Slave instance, refined after jumps (default); "
+                            "fmpy: fmpy.simulate_fmu with an input table (repeated time stamps at jumps)")
     if study:
         p.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: all cores)")
         p.add_argument("--scheduler", default=None, help="an existing Dask scheduler, tcp://host:port")
@@ -85,6 +89,32 @@ def save(fig, path: Path, dpi: int = 110) -> Path:
     fig.savefig(path, dpi=dpi)
     plt.close(fig)
     return path
+
+
+class Experiments:
+    """``with Experiments(fmu, args.driver) as ex: ex.run(spec)`` — single runs through the
+    reused runner or through fmpy.simulate_fmu; both return the same dict."""
+
+    def __init__(self, fmu, driver: str = "runner"):
+        self.fmu, self.driver, self.runner = fmu, driver, None
+
+    def __enter__(self):
+        if self.driver == "runner":
+            from trilayer_sweep import FmuRunner
+
+            self.runner = FmuRunner(self.fmu)
+        return self
+
+    def run(self, spec):
+        if self.runner is not None:
+            return self.runner.run(spec)
+        from trilayer_sweep.reference import simulate_fmpy
+
+        return simulate_fmpy(self.fmu, spec)
+
+    def __exit__(self, *exc):
+        if self.runner is not None:
+            self.runner.close()
 
 
 def study_kwargs(args) -> dict:

@@ -14,8 +14,8 @@ import math
 
 import numpy as np
 
-from paper_common import parser, setup, write_json
-from trilayer_sweep import Drive, FmuInfo, FmuRunner, RunSpec, read_table
+from paper_common import Experiments, parser, setup, write_json
+from trilayer_sweep import Drive, FmuInfo, RunSpec, read_table
 
 BETA1 = 1.8751040687119611  # first root of cos·cosh = −1 (clamped–free beam)
 
@@ -36,7 +36,7 @@ def main(argv=None):
     p = {n: info.start(n) for n in info.parameters}
     h = p["h_S"] + 2 * p["h_P"]
     num: dict = {}
-    with FmuRunner(fmu) as r:
+    with Experiments(fmu, a.driver) as r:
         cs = {n: constants(r, n) for n in (3, 5, 10, 20, 40)}
     EI = cs[5]["EI"]
     f_eb = BETA1**2 / (2 * math.pi) * math.sqrt(EI / (p["rho"] * p["b"] * h * p["L"] ** 4))

@@ -48,6 +48,8 @@ def main(argv=None) -> int:
     p.add_argument("--workers", type=int, default=None)
     p.add_argument("--scheduler", default=None)
     p.add_argument("--serial", action="store_true")
+    p.add_argument("--driver", choices=("runner", "fmpy"), default="runner",
+                   help="single-run figures: the reused runner (default) or fmpy.simulate_fmu")
     a = p.parse_args(argv)
     only = set(a.only.split(",")) if a.only else None
     common = ["--out", a.out] + (["--fmu", a.fmu] if a.fmu else []) + (["--quick"] if a.quick else [])
@@ -59,7 +61,7 @@ def main(argv=None) -> int:
             continue
         t0 = time.perf_counter()
         try:
-            mod.main(common + (study if is_study else []))
+            mod.main(common + (study if is_study else ["--driver", a.driver]))
             print(f"{name:9s} ok      {time.perf_counter() - t0:6.1f} s", flush=True)
         except SystemExit as exc:
             failed.append(name)

@@ -115,3 +115,15 @@ def test_fig17_18_energy_balances_and_fractions(out):
     assert abs(e["stored_el_frac"] + e["joule_frac"] - 1) < 1e-3
     assert 0 < e["mech_frac"] < 0.01
     assert 0 < e["elastic_of_mech"] <= 1
+
+
+def test_fmpy_driver_gives_the_same_energies(out, tmp_path):
+    """fig17_18 through fmpy.simulate_fmu (--driver fmpy) against the reused runner."""
+    p = subprocess.run([sys.executable, str(ROOT / "examples" / "fig17_18_energy.py"), "--quick", "--driver", "fmpy",
+                        "--out", str(tmp_path), "--fmu", str(default_fmu_path())],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-3000:]
+    a = json.loads((out / "fig17_18_numbers.json").read_text())["first_half_period_from_rest"]
+    b = json.loads((tmp_path / "fig17_18_numbers.json").read_text())["first_half_period_from_rest"]
+    for k in ("W_in_J", "dE_el_J", "dW_act_J", "dE_pot_J"):
+        assert abs(a[k] / b[k] - 1) < 1e-4, (k, a[k], b[k])

@@ -132,20 +132,18 @@ def test_reused_instance_gives_the_same_numbers_as_a_fresh_one(fmu):
 
 
 def test_runner_agrees_with_fmpy_simulate_fmu(fmu):
-    """The same square-wave experiment through fmpy.simulate_fmu (input table with repeated
-    time stamps) and through the reused FMU2Slave runner."""
-    from fmpy import simulate_fmu
+    """The same experiments through fmpy.simulate_fmu (input table with repeated time stamps
+    at the jumps, a fresh instance) and through the reused FMU2Slave runner."""
+    from trilayer_sweep.reference import simulate_fmpy
 
-    d, t_end, dt = Drive("square", 2.2, 1.0), 2.0, 0.01
-    ours = FmuRunner(fmu)
-    try:
-        s = ours.run(RunSpec(drive=d, t_end=t_end, dt=dt, keep_series=True))["series"]
-    finally:
-        ours.close()
-    ref = simulate_fmu(str(fmu), stop_time=t_end, output_interval=dt, input=input_table(d, t_end, dt),
-                       output=["strain", "W_in", "E_el", "i"])
-    for k in ("W_in", "E_el", "strain"):
-        assert math.isclose(s[k][-1], ref[k][-1], rel_tol=2e-3, abs_tol=1e-12), (k, s[k][-1], ref[k][-1])
+    with FmuRunner(fmu) as r:
+        for spec in (RunSpec(drive=Drive("square", 2.2, 1.0), t_end=2.0, dt=0.01),
+                     RunSpec(params={"n": 3}, drive=Drive("square", 3.0, 0.5), t_end=3.0, dt=0.01)):
+            ours = r.run(spec)
+            ref = simulate_fmpy(fmu, spec)
+            for k in ("W_in", "E_el", "strain", "W_act", "E_pot"):
+                assert math.isclose(ours["series"][k][-1], ref["series"][k][-1], rel_tol=1e-5), k
+            assert ours["calculated"] == ref["calculated"]
 
 
 def test_study_on_two_workers_records_the_failed_run(fmu, tmp_path):
