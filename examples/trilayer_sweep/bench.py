@@ -3,7 +3,7 @@ in this process against a Dask LocalCluster (or a given scheduler).
 
 Both sides are warmed up first (FMU extracted and instantiated, one run done), so the
 numbers are the steady rate a long study sees; cluster start-up is reported separately.
-Each side does ``repeats`` batches of ``runs`` runs; the median batch rate is reported.
+Each side does ``repeats`` rounds of ``runs`` runs; the median round rate is reported.
 """
 
 from __future__ import annotations
@@ -21,8 +21,8 @@ def experiment(run_id: int = 0) -> RunSpec:
     return RunSpec(drive=Drive("square", vpp=2.2, freq=0.1), t_end=20.0, run_id=run_id)
 
 
-def bench(fmu_path, runs: int = 8, repeats: int = 3, workers: int | None = None,
-          scheduler: str | None = None, out=print) -> dict:
+def bench(fmu_path, runs: int = 32, repeats: int = 5, workers: int | None = None,
+          scheduler: str | None = None, batch: int | None = None, out=print) -> dict:
     specs = [experiment(k) for k in range(runs)]
     res = {"runs": runs, "repeats": repeats}
 
@@ -55,7 +55,7 @@ def bench(fmu_path, runs: int = 8, repeats: int = 3, workers: int | None = None,
         rates, walls = [], []
         for _ in range(repeats):
             t1 = time.perf_counter()
-            rows, _s = run_dask(client, fmu_path, specs, progress=False, plugin_name=name)
+            rows, _s = run_dask(client, fmu_path, specs, progress=False, plugin_name=name, batch=batch)
             bad = [r for r in rows if r["status"] != "ok"]
             if bad:
                 raise RuntimeError(bad[0]["message"])

@@ -55,13 +55,16 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler, e.g. tcp://host:8786")
     r.add_argument("--workers", type=int, default=None, help="LocalCluster worker processes (default: all cores)")
     r.add_argument("--serial", action="store_true", help="run in this process, without Dask")
+    r.add_argument("--batch", type=int, default=None,
+                   help="runs per Dask task (default: n/(8 workers), 1..16)")
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     r.add_argument("--dry-run", action="store_true", help="print the runs, do not run them")
 
     b = sub.add_parser("bench", help="runs/s of the 0.1 Hz experiment, serial vs LocalCluster")
     b.add_argument("--fmu", default=None)
-    b.add_argument("--runs", type=int, default=8, help="runs per batch (default 8)")
-    b.add_argument("--repeats", type=int, default=3, help="batches per side; the median is reported (default 3)")
+    b.add_argument("--runs", type=int, default=32, help="runs per round (default 32)")
+    b.add_argument("--repeats", type=int, default=5, help="rounds per side; the median is reported (default 5)")
+    b.add_argument("--batch", type=int, default=None, help="runs per Dask task (default: auto)")
     b.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: all cores)")
     b.add_argument("--scheduler", default=None)
     b.add_argument("--json", default=None, help="also write the numbers to this JSON file")
@@ -97,7 +100,7 @@ def cmd_run(a) -> int:
     print(f"{len(runs)} runs of {fmu} {where}", file=sys.stderr)
     t0 = time.perf_counter()
     rows, series = run_study(fmu, runs, scheduler=a.scheduler, workers=a.workers,
-                             serial=a.serial, progress=not a.no_progress)
+                             serial=a.serial, progress=not a.no_progress, batch=a.batch)
     el = time.perf_counter() - t0
     write_table(rows, out)
     sp = write_series(series, out) if a.timeseries is not None else None
@@ -113,7 +116,7 @@ def cmd_bench(a) -> int:
     from .bench import bench
 
     fmu = Path(a.fmu) if a.fmu else default_fmu_path()
-    res = bench(fmu, runs=a.runs, repeats=a.repeats, workers=a.workers, scheduler=a.scheduler)
+    res = bench(fmu, runs=a.runs, repeats=a.repeats, workers=a.workers, scheduler=a.scheduler, batch=a.batch)
     if a.json:
         Path(a.json).parent.mkdir(parents=True, exist_ok=True)
         Path(a.json).write_text(json.dumps(res, indent=2))

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from .fmu import FmuRunner, RunSpec
 
-from .worker import FmuPlugin, run_on_worker
+from .worker import FmuPlugin, run_batch_on_worker
 
 
 def _package_zip() -> str:
@@ -128,27 +128,42 @@ def register_fmu(client, fmu_path) -> str:
     return plugin.name
 
 
+def auto_batch(n_runs: int, n_workers: int) -> int:
+    """Runs per task: enough to amortise the scheduler's per-task cost (~ms) over short runs,
+    few enough that every worker gets ≥ 8 tasks (load balance) and a crashing run takes few
+    others with it. At most 16."""
+    return max(1, min(16, n_runs // (8 * max(1, n_workers))))
+
+
 def run_dask(client, fmu_path, runs: list[RunSpec], progress: bool = True,
-             plugin_name: str | None = None) -> tuple[list[dict], dict]:
-    """All runs on the client's cluster; results in run_id order."""
+             plugin_name: str | None = None, batch: int | None = None) -> tuple[list[dict], dict]:
+    """All runs on the client's cluster, ``batch`` runs per task (default :func:`auto_batch`);
+    results in run_id order."""
     from distributed import as_completed
 
     name = plugin_name or register_fmu(client, fmu_path)
-    futures = client.map(run_on_worker, runs, plugin_name=name, pure=False)
-    by_key = {f.key: spec for f, spec in zip(futures, runs)}
+    if batch is None:
+        batch = auto_batch(len(runs), len(client.scheduler_info().get("workers", {})))
+    chunks = [runs[k:k + batch] for k in range(0, len(runs), batch)]
+    futures = client.map(run_batch_on_worker, chunks, plugin_name=name, pure=False)
+    by_key = {f.key: chunk for f, chunk in zip(futures, chunks)}
     bar = Progress(len(runs), progress)
     rows, series = [], {}
     for fut in as_completed(futures):
-        spec = by_key[fut.key]
+        chunk = by_key[fut.key]
         try:
-            out = fut.result()
+            outs = fut.result()
         except BaseException as exc:  # the worker died (KilledWorker) or the task errored
-            out = {"row": {"run_id": spec.run_id, **spec.factors, "status": "failed",
-                           "message": f"{type(exc).__name__}: {exc}"}, "series": None}
-        rows.append(out["row"])
-        if out["series"] is not None:
-            series[spec.run_id] = out["series"]
-        bar.update(out["row"].get("status") != "ok")
+            msg = f"{type(exc).__name__}: {exc}"
+            if len(chunk) > 1:
+                msg += f" (one of a batch of {len(chunk)} runs on that worker)"
+            outs = [{"row": {"run_id": spec.run_id, **spec.factors, "status": "failed", "message": msg},
+                     "series": None} for spec in chunk]
+        for spec, out in zip(chunk, outs):
+            rows.append(out["row"])
+            if out["series"] is not None:
+                series[spec.run_id] = out["series"]
+            bar.update(out["row"].get("status") != "ok")
         fut.release()
     rows.sort(key=lambda r: r["run_id"])
     return rows, series
@@ -156,15 +171,15 @@ def run_dask(client, fmu_path, runs: list[RunSpec], progress: bool = True,
 
 def run_study(fmu_path, runs: list[RunSpec], scheduler: str | None = None,
               workers: int | None = None, serial: bool = False, progress: bool = True,
-              client=None) -> tuple[list[dict], dict]:
+              client=None, batch: int | None = None) -> tuple[list[dict], dict]:
     """Run a study: serially, on a given client, on ``scheduler``, or on a new LocalCluster."""
     if serial:
         return run_serial(fmu_path, runs, progress)
     if client is not None:
-        return run_dask(client, fmu_path, runs, progress)
+        return run_dask(client, fmu_path, runs, progress, batch=batch)
     c = make_client(scheduler, workers)
     try:
-        return run_dask(c, fmu_path, runs, progress)
+        return run_dask(c, fmu_path, runs, progress, batch=batch)
     finally:
         close_client(c)
 

@@ -62,9 +62,10 @@ class FmuPlugin(WorkerPlugin):
         shutil.rmtree(getattr(self, "dir", ""), ignore_errors=True)
 
 
-def run_on_worker(spec, plugin_name: str) -> dict:
-    """One run on this worker's FMU instance; never raises for a failed run."""
+def run_batch_on_worker(specs, plugin_name: str) -> list:
+    """Some runs, one after another, on this worker's FMU instance; a failed run is a
+    result (status 'failed'), never an exception."""
     from distributed import get_worker
 
-    plugin = get_worker().plugins[plugin_name]
-    return plugin.runner().run_safe(spec)
+    runner = get_worker().plugins[plugin_name].runner()
+    return [runner.run_safe(spec) for spec in specs]
