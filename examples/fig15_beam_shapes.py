@@ -31,7 +31,7 @@ def main(argv=None):
                           keep_series=True))["series"]
     t = s["time"]
     cols = {"k": np.arange(11), "s_over_L": np.arange(11) / 10}
-    fig, ax = plt.subplots(figsize=(8, 5))
+    fig, ax = plt.subplots(figsize=(6, 6.4))
     for dt_after, c in zip(after, ("k", "C0", "C1", "C2")):
         # "0 s after the reversal" is the state at the reversal, before the new voltage acts
         j = int(np.argmin(np.abs(t - (t_rev + dt_after))))
@@ -50,7 +50,7 @@ def main(argv=None):
     ax.set_ylabel("y (mm)")
     ax.set_title(f"Fig. 15: shapes after a reversal (2.2 Vpp, {f:g} Hz)")
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2)
     save(fig, out / "fig15_beam_shapes.png")
     return cols
 
