@@ -58,10 +58,14 @@ const SAFETY: f64 = 0.9;
 /// Limits of the step-size ratio h_new/h (RADAU5 ~[0.2, 8]; SUNDIALS ~[0.1?, 10]).
 const RATIO_MIN: f64 = 0.2;
 const RATIO_MAX: f64 = 6.0;
-/// Keep h when the proposed ratio lies in this band (RADAU5's [1.0, 1.2]): no gain worth a
-/// different step size.
+/// Keep h when the proposed ratio lies in [KEEP_LO, KEEP_HI]. RADAU5 keeps h for ratios in
+/// [1.0, 1.2] so that its factorization can be reused; Rodas4 takes a fresh Jacobian, and
+/// so a fresh factorization, at every step, and the band only costs steps: measured on
+/// the default experiment, [1.0, 1.2] took 5 % more steps at rtol 1e-6 (1366 vs 1293)
+/// and 11 % at 1e-10 (19902 vs 17937) for the same error. Hence the band is empty; a
+/// method that reuses its factorization (a W-method) would set KEEP_HI = 1.2.
 const KEEP_LO: f64 = 1.0;
-const KEEP_HI: f64 = 1.2;
+const KEEP_HI: f64 = 1.0;
 /// Shrink factor after a singular iteration matrix or non-finite stage values.
 const SHRINK_ON_FAILURE: f64 = 0.25;
 /// Consecutive rejections before giving up.
@@ -99,6 +103,43 @@ enum Failure {
 }
 
 /// The Rodas4 integrator: state, controller and all workspace (allocated in `new`).
+///
+/// # Why Rodas4: work-precision on our model
+///
+/// Default experiment (n = 5, ±1.1 V square wave at 0.1 Hz from +1.1 V, 20 s), sampled
+/// every 0.1 s; error = max over the samples and over 12 outputs (i, θ_tip, x/y_tip, Q,
+/// W_in, W_joule, E_el, W_act, E_kin, E_pot, W_damp) of |x − x_ref| / range(x_ref), with
+/// x_ref from an rtol = 1e-12 run. Measured with
+/// `cargo bench --bench simulation -- work-precision` (wall times on the shared 2-core
+/// machine, ±50 %; the counts are exact):
+///
+/// | rtol  | error   | error(i) | error(θ_tip) | steps | rejected | RHS    | LU    | wall ms |
+/// |-------|---------|----------|--------------|-------|----------|--------|-------|---------|
+/// | 1e-4  | 4.8e-5  | 1.4e-6   | 1.1e-6       | 451   | 55       | 2985   | 506   | 3.7     |
+/// | 1e-5  | 6.2e-6  | 8.7e-7   | 1.3e-7       | 739   | 102      | 4948   | 841   | 9.9     |
+/// | 1e-6  | 3.6e-7  | 6.0e-8   | 7.1e-9       | 1293  | 127      | 8397   | 1420  | 17.8    |
+/// | 1e-7  | 3.9e-8  | 9.9e-9   | 1.1e-9       | 2340  | 155      | 14819  | 2495  | 33.3    |
+/// | 1e-8  | 2.7e-9  | 1.1e-9   | 1.4e-10      | 4440  | 164      | 27464  | 4604  | 65.7    |
+/// | 1e-9  | 5.4e-10 | 1.6e-10  | 1.9e-11      | 9003  | 209      | 55067  | 9212  | 131.8   |
+/// | 1e-10 | 1.7e-11 | 4.3e-12  | 5.3e-13      | 17937 | 242      | 108836 | 18179 | 284.4   |
+///
+/// The error stays below rtol at every tolerance (the requirement Rodas4 was chosen for
+/// in SOLVER-NOTES.md) and falls by ~10 per decade of rtol for ~1.9× the work — the
+/// h ∝ tol^(1/4) of an error-per-step control on the 3rd-order embedded estimate. Steps
+/// at rtol 1e-6 (1293 at 0.1 s communication steps) are close to scipy Radau's 956 on the
+/// same model (SOLVER-NOTES). Wall times: machine load average ≈ 6 on 2 cores. About 10 %
+/// of the attempts are rejected, mostly where a cell crosses the C_V clamp at
+/// |u| = 0.25 V (a jump of dQ/du, MODEL.md §2): their number grows with n.
+///
+/// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented. What it
+/// could save is bounded by the Jacobian's share of a step (`cargo bench --bench
+/// simulation -- costs`, after the model's O(n²) Jacobian: 2.0 of 13 µs at n = 5, 0.28 of
+/// 0.99 ms at n = 50), against the
+/// 2.5× steps at 5× the error SOLVER-NOTES measured for it on a problem of our shape. And
+/// in an FMU the kept Jacobian lives in the model, outside `IntegratorState`: for a
+/// restored run to continue bit for bit, a W-method would have to take a fresh Jacobian
+/// at every `do_step` — which, at one solver step per 0.01 s communication step, is at
+/// every step. Rodas4 evaluates it at every step by construction and needs no such rule.
 #[derive(Clone, Debug)]
 pub struct Rodas4 {
     dim: usize,
@@ -489,9 +530,13 @@ impl Rodas4 {
         let n = self.dim;
         let t = self.t;
         let stage_time = |alpha: f64| (t + alpha * h).min(t_end);
-        let (y, f0, dfdt) = (&self.y[..], &self.f0[..], &self.dfdt[..]);
-        let (ys, fs) = (&mut self.y_stage[..], &mut self.f_stage[..]);
+        // Slices of exactly n elements, so that the loops below run without bounds checks.
+        let (y, f0, dfdt) = (&self.y[..n], &self.f0[..n], &self.dfdt[..n]);
+        let (ys, fs) = (&mut self.y_stage[..n], &mut self.f_stage[..n]);
         let [k1, k2, k3, k4, k5, k6] = &mut self.k;
+        let (k1, k2, k3) = (&mut k1[..n], &mut k2[..n], &mut k3[..n]);
+        let (k4, k5, k6) = (&mut k4[..n], &mut k5[..n], &mut k6[..n]);
+        let (y_new, atol) = (&mut self.y_new[..n], &self.tol.atol[..n]);
         let (c21, c31, c32) = (C21 / h, C31 / h, C32 / h);
         let (c41, c42, c43) = (C41 / h, C42 / h, C43 / h);
         let (c51, c52, c53, c54) = (C51 / h, C52 / h, C53 / h, C54 / h);
@@ -554,11 +599,12 @@ impl Rodas4 {
         // New solution and the weighted RMS norm of the error estimate.
         let mut sum = 0.0;
         let mut finite = true;
+        let rtol = self.tol.rtol;
         for i in 0..n {
             let yn = ys[i] + k6[i];
-            self.y_new[i] = yn;
+            y_new[i] = yn;
             finite &= yn.is_finite();
-            let sk = (self.tol.atol[i] + self.tol.rtol * y[i].abs().max(yn.abs())).max(1e-300);
+            let sk = (atol[i] + rtol * y[i].abs().max(yn.abs())).max(1e-300);
             sum += (k6[i] / sk).powi(2);
         }
         let err = (sum / n.max(1) as f64).sqrt();
