@@ -160,6 +160,22 @@ def _logger_callback():
     return _LOGGER
 
 
+def _claim_logger():
+    """Point FMPy's process-wide proxy at our dispatcher again: anything that instantiated
+    an FMU with its own logger since (fmpy.simulate_fmu(logger=...), another tool's test
+    helper) has taken it over. A throw-away struct, because the proxy rewrites the struct
+    it is given (re-proxying a live instance's struct would make the proxy call itself)."""
+    from fmpy.fmi2 import fmi2CallbackFunctions
+
+    try:
+        from fmpy.logging import addLoggerProxy
+    except Exception:
+        return
+    dummy = fmi2CallbackFunctions()
+    dummy.logger = _logger_callback()
+    addLoggerProxy(ctypes.byref(dummy))
+
+
 class FmiRunError(RuntimeError):
     pass
 
@@ -243,6 +259,7 @@ class FmuRunner:
         """Run one experiment; raises on failure (see :meth:`run_safe`)."""
         info, fmu = self.info, self._slave
         self.log.clear()
+        _claim_logger()
         if not self._fresh:
             try:
                 fmu.reset()
