@@ -30,7 +30,7 @@ def bench(fmu_path, runs: int = 32, repeats: int = 5, workers: int | None = None
         first = r.run_safe(experiment())
         if first["row"]["status"] != "ok":
             raise RuntimeError(f"the benchmark run fails: {first['row']['message']}")
-        rates, walls = [], []
+        rates, walls, cpus = [], [], []
         for _ in range(repeats):
             t0 = time.perf_counter()
             for s in specs:
@@ -38,10 +38,12 @@ def bench(fmu_path, runs: int = 32, repeats: int = 5, workers: int | None = None
                 if row["status"] != "ok":
                     raise RuntimeError(row["message"])
                 walls.append(row["wall_s"])
+                cpus.append(row["cpu_s"])
             rates.append(runs / (time.perf_counter() - t0))
     res["serial_runs_per_s"] = statistics.median(rates)
     res["serial_all"] = rates
     res["serial_run_s"] = statistics.median(walls)
+    res["serial_cpu_s"] = statistics.median(cpus)
     res["n_steps"] = first["row"]["n_steps"]
 
     t0 = time.perf_counter()
@@ -52,7 +54,7 @@ def bench(fmu_path, runs: int = 32, repeats: int = 5, workers: int | None = None
         run_dask(client, fmu_path, [experiment(k) for k in range(nw)], progress=False, plugin_name=name)
         res["cluster_startup_s"] = time.perf_counter() - t0
         res["workers"] = nw
-        rates, walls = [], []
+        rates, walls, cpus = [], [], []
         for _ in range(repeats):
             t1 = time.perf_counter()
             rows, _s = run_dask(client, fmu_path, specs, progress=False, plugin_name=name, batch=batch)
@@ -61,9 +63,11 @@ def bench(fmu_path, runs: int = 32, repeats: int = 5, workers: int | None = None
                 raise RuntimeError(bad[0]["message"])
             rates.append(runs / (time.perf_counter() - t1))
             walls += [r["wall_s"] for r in rows]
+            cpus += [r["cpu_s"] for r in rows]
         res["cluster_runs_per_s"] = statistics.median(rates)
         res["cluster_all"] = rates
         res["cluster_run_s"] = statistics.median(walls)
+        res["cluster_cpu_s"] = statistics.median(cpus)
     finally:
         close_client(client)
 
@@ -73,8 +77,9 @@ def bench(fmu_path, runs: int = 32, repeats: int = 5, workers: int | None = None
         f"(all: {', '.join(f'{x:.2f}' for x in res['serial_all'])})")
     out(f"  Dask, {res['workers']} workers:              {res['cluster_runs_per_s']:8.2f} runs/s   "
         f"(all: {', '.join(f'{x:.2f}' for x in res['cluster_all'])})")
-    out(f"  median time of one run inside its process: serial {1e3 * res['serial_run_s']:.0f} ms, "
-        f"on a worker {1e3 * res['cluster_run_s']:.0f} ms")
+    out(f"  one run, median wall (CPU) time inside its process: serial {1e3 * res['serial_run_s']:.0f} "
+        f"({1e3 * res['serial_cpu_s']:.0f}) ms, on a worker {1e3 * res['cluster_run_s']:.0f} "
+        f"({1e3 * res['cluster_cpu_s']:.0f}) ms")
     out(f"  load average now {os.getloadavg()[0]:.2f}")
     out(f"  speed-up {res['cluster_runs_per_s'] / res['serial_runs_per_s']:.2f}x on {os.cpu_count()} cores; "
         f"cluster start-up + warm-up {res['cluster_startup_s']:.1f} s")

@@ -364,7 +364,7 @@ class FmuRunner:
         'failed') and ``message``."""
         from .metrics import summarize
 
-        t0 = _time.perf_counter()
+        t0, c0 = _time.perf_counter(), _time.thread_time()
         row = {"run_id": spec.run_id, **spec.factors, **spec_columns(spec)}
         try:
             res = self.run(spec)
@@ -382,6 +382,7 @@ class FmuRunner:
             series = None
             self._fresh = False
         row["wall_s"] = _time.perf_counter() - t0
+        row["cpu_s"] = _time.thread_time() - c0  # this thread's CPU time: the run's own cost
         row["host"] = os.uname().nodename
         row["pid"] = os.getpid()
         return {"row": row, "series": series}
