@@ -144,9 +144,8 @@ enum Failure {
 ///
 /// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented. What it
 /// could save is bounded by the Jacobian's share of a step (`cargo bench --bench
-/// simulation -- costs`, after the model's O(n²) Jacobian: 2.0 of 13 µs at n = 5, 0.28 of
-/// 0.99 ms at n = 50), against the
-/// 2.5× steps at 5× the error SOLVER-NOTES measured for it on a problem of our shape. And
+/// simulation -- costs`, with the model's O(n²) Jacobian, O(n) RHS and O(n) electrical
+/// block of W: 0.43 of 5.4 µs at n = 5, 24 of 90 µs at n = 50), against the 2.5× steps at 5× the error SOLVER-NOTES measured for it on a problem of our shape. And
 /// in an FMU the kept Jacobian lives in the model, outside `IntegratorState`: for a
 /// restored run to continue bit for bit, a W-method would have to take a fresh Jacobian
 /// at every `do_step` — which, at one solver step per 0.01 s communication step, is at
