@@ -155,14 +155,23 @@ impl Chain {
 /// `x ← Sᵀ x S` in place for S the lower triangular matrix of ones:
 /// (SᵀXS)_ij = Σ_{k≥i, l≥j} X_kl.
 fn suffix_sums_both(x: &mut [f64], n: usize) {
-    for i in 0..n {
-        for j in (0..n.saturating_sub(1)).rev() {
-            x[i * n + j] += x[i * n + j + 1];
+    if n == 0 {
+        return;
+    }
+    let x = &mut x[..n * n];
+    // Within each row (a running sum: the same additions as x_ij += x_i,j+1).
+    for row in x.chunks_exact_mut(n) {
+        let mut acc = 0.0;
+        for v in row.iter_mut().rev() {
+            acc += *v;
+            *v = acc;
         }
     }
-    for i in (0..n.saturating_sub(1)).rev() {
-        for j in 0..n {
-            x[i * n + j] += x[(i + 1) * n + j];
+    // Then row i += row i+1, bottom up, on contiguous rows.
+    for i in (0..n - 1).rev() {
+        let (upper, lower) = x.split_at_mut((i + 1) * n);
+        for (p, q) in upper[i * n..].iter_mut().zip(&lower[..n]) {
+            *p += q;
         }
     }
 }
