@@ -102,6 +102,12 @@ impl Simulation {
     /// A simulation at rest (MODEL.md §5 initial state) at `start_time`, integrating with
     /// relative tolerance `rtol` (per-component absolute tolerances from the model).
     pub fn new(params: Params, rtol: f64, start_time: f64) -> Result<Self, SimError> {
+        // Parameters first: when the importer defines no tolerance, `rtol` is the rtol
+        // parameter, and its error must name the parameter.
+        let actuator = Actuator::new(params).map_err(|e| SimError::Param {
+            parameter: e.parameter,
+            message: e.message,
+        })?;
         if !(rtol > 0.0 && rtol.is_finite()) {
             return Err(SimError::Argument(format!(
                 "tolerance {rtol} must be positive and finite"
@@ -112,10 +118,6 @@ impl Simulation {
                 "start time {start_time} must be finite"
             )));
         }
-        let actuator = Actuator::new(params).map_err(|e| SimError::Param {
-            parameter: e.parameter,
-            message: e.message,
-        })?;
         let dim = actuator.dim();
         let mut solver = Rodas4::new(dim, actuator.tolerances(rtol));
         let mut y0 = vec![0.0; dim];
