@@ -1,0 +1,141 @@
+//! The cheap long run (issue 4, item 5; the full 10^6-step run is benches/long_run.rs):
+//! 10^4 doSteps of 1 ms (10 s of a 1 Hz ±1 V sine drive) through the C ABI, asserting
+//! that the energy balances of MODEL.md §6 hold and that memory does not grow.
+//!
+//! "Does not grow" is measured exactly, not with RSS: this test binary's global
+//! allocator counts the live heap bytes allocated by the current thread, and after a
+//! warm-up the count returns to the same value after every step.
+
+mod fmi_common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use fmi_common::*;
+
+/// The system allocator, counting live bytes per thread (alloc adds, dealloc subtracts
+/// on the thread that frees; the FMU runs on the test's thread only).
+struct Counting;
+
+thread_local! {
+    static LIVE: Cell<i64> = const { Cell::new(0) };
+}
+
+fn live() -> i64 {
+    LIVE.with(Cell::get)
+}
+
+fn add(n: usize, sign: i64) {
+    // `try_with`: the TLS slot may already be gone while a thread shuts down.
+    let _ = LIVE.try_with(|l| l.set(l.get() + sign * n as i64));
+}
+
+// SAFETY: every method forwards to `System` with the caller's arguments unchanged and
+// only updates a thread-local counter besides (which does not allocate).
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        // SAFETY: forwarded contract.
+        let p = unsafe { System.alloc(layout) };
+        if !p.is_null() {
+            add(layout.size(), 1);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        add(layout.size(), -1);
+        // SAFETY: forwarded contract.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        // SAFETY: forwarded contract.
+        let p = unsafe { System.alloc_zeroed(layout) };
+        if !p.is_null() {
+            add(layout.size(), 1);
+        }
+        p
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        // SAFETY: forwarded contract.
+        let p = unsafe { System.realloc(ptr, layout, new_size) };
+        if !p.is_null() {
+            add(layout.size(), -1);
+            add(new_size, 1);
+        }
+        p
+    }
+}
+
+#[global_allocator]
+static ALLOC: Counting = Counting;
+
+/// Relative residuals of the two balances of MODEL.md §6 (E_pot(0) = 0: kappa0 = 0).
+pub fn balances(fmu: &Fmu) -> (f64, f64) {
+    let v = |name: &str| fmu.real(name);
+    let (w_in, w_joule, e_el) = (v("W_in"), v("W_joule"), v("E_el"));
+    let electrical = (w_in - w_joule - e_el).abs() / w_in.abs().max(w_joule.abs());
+    let (w_act, w_ext, e_kin, e_pot, w_damp, w_mod) = (
+        v("W_act"),
+        v("W_ext"),
+        v("E_kin"),
+        v("E_pot"),
+        v("W_damp"),
+        v("W_mod"),
+    );
+    let scale = [w_act, w_ext, e_kin, e_pot, w_damp, w_mod]
+        .iter()
+        .fold(0.0_f64, |m, x| m.max(x.abs()));
+    let mechanical = (w_act + w_ext - e_kin - e_pot - w_damp + w_mod).abs() / scale;
+    (electrical, mechanical)
+}
+
+#[test]
+fn ten_thousand_steps_keep_the_balances_and_allocate_nothing_for_good() {
+    let fmu = Fmu::new("long");
+    fmu.init();
+    let h = 1e-3;
+    let n = 10_000;
+    let vr_u = vr("U");
+    let out_vrs = output_vrs();
+    let mut out = vec![0.0; out_vrs.len()];
+    let mut baseline = None;
+    let mut worst_growth = 0;
+    for k in 0..n {
+        let t = k as f64 * h;
+        let u = (2.0 * std::f64::consts::PI * t).sin();
+        assert_eq!(fmu.set_real(&[vr_u], &[u]), fmi2OK);
+        let s = fmu.do_step(t, h);
+        assert_eq!(s, fmi2OK, "step {k}: {:?}", fmu.messages());
+        // SAFETY: both arrays hold out_vrs.len() elements.
+        let s = unsafe {
+            trilayer_fmu::fmi2::exports::fmi2GetReal(
+                fmu.c,
+                out_vrs.as_ptr(),
+                out_vrs.len(),
+                out.as_mut_ptr(),
+            )
+        };
+        assert_eq!(s, fmi2OK);
+        // After one second of warm-up every buffer has its final size.
+        if k == 1000 {
+            baseline = Some(live());
+        }
+        if let Some(b) = baseline {
+            worst_growth = worst_growth.max(live() - b);
+        }
+    }
+    let (electrical, mechanical) = balances(&fmu);
+    println!(
+        "10^4 steps: live-heap growth after warm-up {worst_growth} bytes; relative residuals: electrical {electrical:.2e}, mechanical {mechanical:.2e}"
+    );
+    assert_eq!(worst_growth, 0, "live heap bytes grew during the run");
+    assert!(
+        electrical < 1e-10,
+        "electrical balance residual {electrical:e}"
+    );
+    assert!(
+        mechanical < 1e-5,
+        "mechanical balance residual {mechanical:e}"
+    );
+    // The energies are not trivially zero: the drive did work.
+    assert!(fmu.real("W_in") > 0.0 && fmu.real("W_damp") > 0.0);
+}
