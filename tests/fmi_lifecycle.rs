@@ -545,3 +545,127 @@ fn empty_batches_accept_null_and_nonempty_null_is_named() {
         );
     }
 }
+
+#[test]
+fn start_time_other_than_zero() {
+    let fmu = Fmu::new("t0");
+    assert_eq!(fmu.setup(None, 10.0, Some(10.5)), fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    assert_eq!(fmu.exit_init(), fmi2OK);
+    let mut sim = Simulation::new(Params::default(), 1e-6, 10.0).expect("valid");
+    assert_eq!(fmu.set_real(&[vr("U")], &[1.0]), fmi2OK);
+    sim.set_input(InputVar::U, 1.0);
+    for k in 0..2 {
+        assert_eq!(fmu.do_step(10.0 + 0.25 * k as f64, 0.25), fmi2OK);
+        sim.do_step(0.25).expect("step");
+    }
+    assert_eq!(bits(&fmu.outputs()), bits(&sim_outputs(&sim)));
+    assert_eq!(fmu.last_successful_time(), (fmi2OK, 10.5));
+    assert_eq!(fmu.do_step(0.0, 0.25), fmi2Error);
+    assert_eq!(
+        fmu.last_message(),
+        "fmi2DoStep: currentCommunicationPoint 0 is not the FMU's time 10.5"
+    );
+    assert_eq!(fmu.setup(None, f64::NAN, None), fmi2Error);
+    assert_eq!(fmu.reset(), fmi2OK);
+    assert_eq!(fmu.setup(None, 1.0, Some(0.5)), fmi2Error);
+    assert_eq!(
+        fmu.last_message(),
+        "fmi2SetupExperiment: stopTime 0.5 must be finite and not before startTime 1"
+    );
+    assert_eq!(fmu.setup(Some(-1e-6), 0.0, None), fmi2Error);
+    assert_eq!(
+        fmu.last_message(),
+        "fmi2SetupExperiment: tolerance -0.000001 must be positive and finite"
+    );
+}
+
+#[test]
+fn clamp_warnings_are_logged_once_per_law_and_run_with_fmi2_warning() {
+    let fmu = Fmu::new("clamp");
+    for run in 0..2 {
+        assert_eq!(fmu.set_real(&[vr("U")], &[2.5]), fmi2OK);
+        assert_eq!(fmu.setup(None, 0.0, None), fmi2OK);
+        assert_eq!(fmu.enter_init(), fmi2OK);
+        let mut statuses = vec![fmu.exit_init()];
+        let mut t = 0.0;
+        for _ in 0..40 {
+            statuses.push(fmu.do_step(t, 0.05));
+            t += 0.05;
+        }
+        let warnings: Vec<Record> = fmu
+            .records()
+            .into_iter()
+            .filter(|r| r.status == fmi2Warning)
+            .collect();
+        assert!(
+            !warnings.is_empty(),
+            "run {run}: U = 2.5 V is beyond the fitted laws"
+        );
+        let mut texts: Vec<&str> = warnings.iter().map(|r| r.message.as_str()).collect();
+        for r in &warnings {
+            assert_eq!(r.category, "logStatusWarning");
+            assert!(
+                r.message.contains("beyond its characterized range"),
+                "{}",
+                r.message
+            );
+        }
+        let n = texts.len();
+        texts.sort();
+        texts.dedup();
+        assert_eq!(texts.len(), n, "each law warned once per run: {texts:?}");
+        // A call that logged a warning returned fmi2Warning, the others fmi2OK.
+        let warned = statuses.iter().filter(|&&s| s == fmi2Warning).count();
+        assert!((1..=4).contains(&warned), "{statuses:?}");
+        assert!(n <= 4, "{texts:?}");
+        assert!(statuses.iter().all(|&s| s == fmi2OK || s == fmi2Warning));
+        assert_eq!(*statuses.last().expect("steps"), fmi2OK, "{statuses:?}");
+        fmu.clear_log();
+        assert_eq!(fmu.reset(), fmi2OK);
+    }
+    assert_eq!(fmu.setup(Some(0.5), 0.0, None), fmi2Warning);
+    assert_eq!(
+        fmu.last_message(),
+        "fmi2SetupExperiment: tolerance 5e-1 is outside [1e-14, 1e-1]; using 1e-1"
+    );
+    assert_eq!(fmu.records().last().map(|r| r.status), Some(fmi2Warning));
+}
+
+/// What the FMU Compliance Checker does at every output point: read every variable with
+/// the getter of its type. Must succeed in every state where getters are allowed.
+#[test]
+fn every_variable_reads_in_every_state_like_the_compliance_checker() {
+    use trilayer_fmu::variables::VarType;
+    let read_all = |fmu: &Fmu, when: &str| {
+        for v in variables() {
+            let s = match v.ty {
+                VarType::Real => fmu.get_real(&[v.vr]).0,
+                VarType::Integer => fmu.get_integer(&[v.vr]).0,
+                VarType::Boolean => fmu.get_boolean(&[v.vr]).0,
+            };
+            assert_eq!(s, fmi2OK, "{} {when}: {:?}", v.name, fmu.messages());
+        }
+        let (s, values) = fmu.get_real(
+            &variables()
+                .iter()
+                .filter(|v| v.ty == VarType::Real)
+                .map(|v| v.vr)
+                .collect::<Vec<_>>(),
+        );
+        assert_eq!(s, fmi2OK);
+        assert!(values.iter().all(|x| x.is_finite()), "{when}");
+    };
+    let fmu = Fmu::new("checker");
+    read_all(&fmu, "instantiated");
+    assert_eq!(fmu.setup(None, 0.0, Some(0.1)), fmi2OK);
+    assert_eq!(fmu.enter_init(), fmi2OK);
+    read_all(&fmu, "initializationMode");
+    assert_eq!(fmu.exit_init(), fmi2OK);
+    read_all(&fmu, "stepComplete at t0");
+    assert_eq!(fmu.set_real(&[vr("U")], &[1.0]), fmi2OK);
+    assert_eq!(fmu.do_step(0.0, 0.1), fmi2OK);
+    read_all(&fmu, "stepComplete");
+    assert_eq!(fmu.terminate(), fmi2OK);
+    read_all(&fmu, "terminated");
+}
