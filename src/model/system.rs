@@ -89,6 +89,11 @@ pub struct Actuator {
     pub(super) jmw: Vec<f64>,
     pub(super) je: Vec<f64>,
     pub(super) gjac: Vec<f64>,
+    /// Massive fast path: X_θ, X_ω, M̂ (J_ωθ = M̂⁻¹X_θ, J_ωθ̇ = M̂⁻¹X_ω) and ∂τ/∂Q (diagonal).
+    pub(super) xt: Vec<f64>,
+    pub(super) xw: Vec<f64>,
+    pub(super) mhat: Vec<f64>,
+    pub(super) dtau: Vec<f64>,
     pub(super) w1: Vec<f64>,
     pub(super) piv1: Vec<usize>,
     pub(super) w2: Vec<f64>,
@@ -187,6 +192,10 @@ impl Actuator {
             jmw: nn.clone(),
             je: vec![0.0; ENERGIES * (n + nmech)],
             gjac: nn.clone(),
+            xt: nn.clone(),
+            xw: nn.clone(),
+            mhat: nn.clone(),
+            dtau: z.clone(),
             w1: nn.clone(),
             piv1: vec![0; n],
             w2: nn.clone(),
@@ -412,6 +421,11 @@ impl Actuator {
             }
         }
         self.line.v[n - 1]
+    }
+
+    /// The material laws.
+    pub fn laws(&self) -> &Laws {
+        &self.laws
     }
 
     /// Read access to the electrical line after an `outputs`/`rhs` evaluation (tests).
