@@ -180,7 +180,8 @@ impl Simulation {
         self.slopes[which.index()] = slope;
     }
 
-    /// Bound on solver step attempts (accepted or rejected) per `do_step`.
+    /// Bound on solver step attempts (accepted or rejected) per `do_step`. `deserialize`
+    /// accepts only 1..=DEFAULT_MAX_STEPS, so bytes cannot lift the FMU's bound.
     pub fn set_max_steps(&mut self, max_steps: u64) {
         self.max_steps = max_steps;
     }
@@ -324,6 +325,13 @@ impl Simulation {
             return Err(bad(format!(
                 "{} unexpected bytes after the integrator state",
                 bytes.len() - r.pos - used
+            )));
+        }
+        // The per-step work bound is part of the FMU's contract: a stored state may not
+        // lift it (or set it to 0).
+        if !(1..=DEFAULT_MAX_STEPS).contains(&max_steps) {
+            return Err(bad(format!(
+                "max_steps {max_steps} is not in 1..={DEFAULT_MAX_STEPS}"
             )));
         }
         if flags >> 8 != 0 {
