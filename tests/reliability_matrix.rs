@@ -153,9 +153,26 @@ fn cases() -> Vec<Case> {
         case! {"deserialize_other_model", Stepping, |f| deserialize_status(f, b"FMUSTATE\x01\x00\x00\x00another model's bytes, long enough to look like a state"), fmi2Error, Some("refused: bad magic number"), Continues},
         case! {"deserialize_other_version", Stepping, |f| { let mut b = state_bytes(f); b[8] = 2; deserialize_status(f, &b) }, fmi2Error, Some("refused: format version 2, this FMU reads version 1"), Continues},
         case! {"deserialize_other_guid", Stepping, |f| { let mut b = state_bytes(f); b[17] ^= 0x01; deserialize_status(f, &b) }, fmi2Error, Some("is not this FMU's GUID"), Continues},
+        case! {"deserialize_forged_step_limit", Stepping, |f| deserialize_status(f, &forged_step_limit(f, u64::MAX)), fmi2Error, Some("refused: payload: FMU state: max_steps 18446744073709551615 is not in 1..=100000"), Continues},
+        case! {"deserialize_forged_step_limit_zero", Stepping, |f| deserialize_status(f, &forged_step_limit(f, 0)), fmi2Error, Some("max_steps 0 is not in 1..=100000"), Continues},
         case! {"deserialize_refusal_keeps_handle", Stepping, |f| { let (_, mut st) = f.get_state(); let before = st; let s = f.deserialize(b"junk that is long enough to have a magic number", &mut st); assert_eq!(st, before); assert_eq!(f.set_state(st), fmi2OK); f.free_state(&mut st); s }, fmi2Error, Some("bad magic number"), Continues},
         case! {"set_fmu_state_across_instances_with_different_n", Stepping, set_state_from_n3, fmi2OK, None, Continues, |f| assert_eq!(f.get_integer(&[vr("n")]), (fmi2OK, vec![3]))},
     ]
+}
+
+/// The fixture's state bytes with the solver's per-step limit (stored as the u64
+/// 100000) replaced by `limit`, and the checksum made valid again: a forged state that
+/// would lift the bound on the work per fmi2DoStep.
+fn forged_step_limit(f: &Fmu, limit: u64) -> Vec<u8> {
+    let mut b = state_bytes(f);
+    let word = 100_000u64.to_le_bytes();
+    let at: Vec<usize> = (0..b.len() - 8).filter(|&k| b[k..k + 8] == word).collect();
+    assert_eq!(at.len(), 1, "the step limit appears once in the bytes");
+    b[at[0]..at[0] + 8].copy_from_slice(&limit.to_le_bytes());
+    let end = b.len() - 8;
+    let sum = trilayer_fmu::fmi2::fmu_state::fnv1a64(&b[..end]);
+    b[end..].copy_from_slice(&sum.to_le_bytes());
+    b
 }
 
 /// A state of an instance with n = 3 restored into the fixture (n = 5): the state carries
