@@ -3,6 +3,14 @@
 //! libFuzzer targets (nightly, `fuzz/fuzz_targets/`) and the stable corpus replay
 //! (`tests/reliability_fuzz_corpus.rs`) compile.
 
+// The checking logger relies on the variadic/non-variadic call compatibility of these
+// ABIs (see `callbacks`); elsewhere it would be unsound, so refuse to build.
+#[cfg(not(all(
+    any(target_os = "linux", target_os = "freebsd"),
+    any(target_arch = "x86_64", target_arch = "aarch64")
+)))]
+compile_error!("fuzz/harness: the checking logger needs x86-64 or AArch64 Linux");
+
 use std::cell::{Cell, RefCell};
 use std::ffi::{c_void, CStr, CString};
 use std::ptr::null_mut;
