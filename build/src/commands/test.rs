@@ -6,11 +6,13 @@
 //!    systems), with fat LTO and codegen-units = 1 switched off for this build only: they
 //!    cost minutes of linking per test binary and change nothing a test can see. The
 //!    packaged library is built by `package` with the real release profile.
-//! 4. `codegen --check`
-//! 5. `package` (ends with FMPy's validation)
-//! 6. pytest tests/fmpy (FMPy, the compliance-checker loop, libcosimpy)
-//! 7. `examples/run_all.py --quick` (unless a pytest under tests/ already runs it) and
-//!    pytest tests/examples, when they exist
+//! 4. `scripts/valgrind.sh 20`: memcheck of 20 instantiate … free cycles through the C ABI
+//!    (issue 4; the test binary of step 3 is reused, so this costs ~15 s)
+//! 5. `codegen --check`
+//! 6. `package` (ends with FMPy's validation)
+//! 7. pytest tests/fmpy: FMPy, the compliance-checker loop, libcosimpy, the independent
+//!    reference model, the paper examples in `--quick` mode and a four-run sweep on a
+//!    two-worker Dask LocalCluster
 
 use std::path::Path;
 use std::time::Instant;
@@ -22,7 +24,7 @@ use crate::{repo_root, venv, Error, Result};
 /// pytest's exit code when it collected no tests.
 const PYTEST_NO_TESTS: i32 = 5;
 
-fn pytest(dir: &Path, fmu: &Path, required: bool) -> Result<()> {
+fn pytest(dir: &Path, fmu: &Path) -> Result<()> {
     let mut c = venv::python();
     c.args(["-m", "pytest", "-ra", "-p", "no:cacheprovider"])
         .arg(dir)
@@ -30,10 +32,6 @@ fn pytest(dir: &Path, fmu: &Path, required: bool) -> Result<()> {
     let st = status(&mut c)?;
     match st.code() {
         Some(0) => Ok(()),
-        Some(PYTEST_NO_TESTS) if !required => {
-            eprintln!("    pytest collected no tests in {}", dir.display());
-            Ok(())
-        }
         Some(PYTEST_NO_TESTS) => Err(Error::Check(format!(
             "pytest collected no tests in {} (it must hold tests)",
             dir.display()
@@ -52,8 +50,6 @@ pub fn test() -> Result<()> {
     let started = Instant::now();
     let fmu = package::fmu_path();
     let fmpy_dir = root.join("tests/fmpy");
-    let run_all = root.join("examples/run_all.py");
-    let examples_tests = root.join("tests/examples");
     let has = |tool: &str| available("cargo", &[tool, "--version"]);
     let mut steps: Vec<Step> = Vec::new();
 
@@ -91,36 +87,26 @@ pub fn test() -> Result<()> {
                 .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "16"))
         }),
     ));
-    steps.push(("codegen --check", Box::new(|| codegen(true))));
-    steps.push(("package", Box::new(|| package::package().map(|_| ()))));
-    steps.push((
-        "pytest tests/fmpy",
-        Box::new(|| pytest(&fmpy_dir, &fmu, true)),
-    ));
-    if run_all.exists() && tested_by_pytest(&root.join("tests"), "run_all.py") {
-        eprintln!("    examples/run_all.py is run by a pytest under tests/ (it names run_all.py)");
-    } else if run_all.exists() {
+    if available("valgrind", &["--version"]) {
+        let script = root.join("scripts/valgrind.sh");
         steps.push((
-            "examples/run_all.py --quick",
-            Box::new(|| {
-                run(venv::python()
-                    .arg(&run_all)
-                    .arg("--quick")
-                    .env("TRILAYER_FMU", &fmu))
+            "valgrind memcheck (20 cycles)",
+            Box::new(move || {
+                run(std::process::Command::new("bash")
+                    .arg(&script)
+                    .arg("20")
+                    .env("CARGO_PROFILE_RELEASE_LTO", "false")
+                    .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "16"))
             }),
         ));
     } else {
-        eprintln!("    examples/run_all.py does not exist yet: no examples to run");
+        eprintln!(
+            "    valgrind is not installed: skipping the memcheck step (apt-get install valgrind)"
+        );
     }
-    if examples_tests.is_dir() {
-        steps.push((
-            "pytest tests/examples (sweep smoke test)",
-            Box::new(|| pytest(&examples_tests, &fmu, false)),
-        ));
-    } else {
-        eprintln!("    tests/examples/ does not exist yet: no sweep smoke test to run");
-    }
-
+    steps.push(("codegen --check", Box::new(|| codegen(true))));
+    steps.push(("package", Box::new(|| package::package().map(|_| ()))));
+    steps.push(("pytest tests/fmpy", Box::new(|| pytest(&fmpy_dir, &fmu))));
     let mut times = Vec::new();
     for (name, step) in steps {
         banner(&format!("test step: {name}"));
@@ -144,26 +130,6 @@ pub fn test() -> Result<()> {
 }
 
 /// Does any `test_*.py` under `dir` (recursively) mention `needle`?
-fn tested_by_pytest(dir: &Path, needle: &str) -> bool {
-    let Ok(entries) = std::fs::read_dir(dir) else {
-        return false;
-    };
-    entries.filter_map(|e| e.ok().map(|e| e.path())).any(|p| {
-        if p.is_dir() {
-            tested_by_pytest(&p, needle)
-        } else {
-            let is_test = p
-                .file_name()
-                .and_then(|n| n.to_str())
-                .is_some_and(|n| n.starts_with("test_") && n.ends_with(".py"));
-            is_test
-                && std::fs::read_to_string(&p)
-                    .map(|t| t.contains(needle))
-                    .unwrap_or(false)
-        }
-    })
-}
-
 fn report(times: &[(&str, f64)]) {
     eprintln!("\nstep times:");
     for (name, t) in times {
