@@ -102,6 +102,12 @@ impl Simulation {
     /// A simulation at rest (MODEL.md §5 initial state) at `start_time`, integrating with
     /// relative tolerance `rtol` (per-component absolute tolerances from the model).
     pub fn new(params: Params, rtol: f64, start_time: f64) -> Result<Self, SimError> {
+        // Parameters first: when the importer defines no tolerance, `rtol` is the rtol
+        // parameter, and its error must name the parameter.
+        let actuator = Actuator::new(params).map_err(|e| SimError::Param {
+            parameter: e.parameter,
+            message: e.message,
+        })?;
         if !(rtol > 0.0 && rtol.is_finite()) {
             return Err(SimError::Argument(format!(
                 "tolerance {rtol} must be positive and finite"
@@ -112,10 +118,6 @@ impl Simulation {
                 "start time {start_time} must be finite"
             )));
         }
-        let actuator = Actuator::new(params).map_err(|e| SimError::Param {
-            parameter: e.parameter,
-            message: e.message,
-        })?;
         let dim = actuator.dim();
         let mut solver = Rodas4::new(dim, actuator.tolerances(rtol));
         let mut y0 = vec![0.0; dim];
@@ -178,7 +180,8 @@ impl Simulation {
         self.slopes[which.index()] = slope;
     }
 
-    /// Bound on solver step attempts (accepted or rejected) per `do_step`.
+    /// Bound on solver step attempts (accepted or rejected) per `do_step`. `deserialize`
+    /// accepts only 1..=DEFAULT_MAX_STEPS, so bytes cannot lift the FMU's bound.
     pub fn set_max_steps(&mut self, max_steps: u64) {
         self.max_steps = max_steps;
     }
@@ -322,6 +325,13 @@ impl Simulation {
             return Err(bad(format!(
                 "{} unexpected bytes after the integrator state",
                 bytes.len() - r.pos - used
+            )));
+        }
+        // The per-step work bound is part of the FMU's contract: a stored state may not
+        // lift it (or set it to 0).
+        if !(1..=DEFAULT_MAX_STEPS).contains(&max_steps) {
+            return Err(bad(format!(
+                "max_steps {max_steps} is not in 1..={DEFAULT_MAX_STEPS}"
             )));
         }
         if flags >> 8 != 0 {
