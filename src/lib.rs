@@ -7,7 +7,8 @@
 //! - [`solver`]: the stiff Rosenbrock integrator, safe Rust, knows no physics;
 //! - [`simulation`]: model + solver + inputs: one co-simulation instance's numerics;
 //! - [`variables`]: the single source of truth for every FMI variable;
-//! - `fmi2`: the C ABI (the only `unsafe` code), knows no physics.
+//! - `fmi2`: the C ABI, the one module allowed raw-pointer code, knows no physics. Every other
+//!   module carries `#![forbid(unsafe_code)]`.
 
 pub mod model;
 pub mod simulation;

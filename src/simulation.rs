@@ -20,6 +20,8 @@
 //! slopes[3] f64 | clamp flags u64 (warned: bits 0–3, pending: bits 4–7) | max_steps u64 |
 //! integrator state (src/solver/state.rs)`, nothing after it.
 
+#![forbid(unsafe_code)]
+
 use crate::model::{Actuator, ClampEvents, Constants, Input, Outputs, Params};
 use crate::solver::{IntegratorState, OdeSystem, Rodas4, Stats};
 use crate::variables::InputVar;

@@ -5,6 +5,8 @@
 //! The value reference of a variable is its position in the table, so the 1-based index
 //! used by `<ModelStructure>` is `vr + 1`.
 
+#![forbid(unsafe_code)]
+
 use std::sync::LazyLock;
 
 use crate::model::{Constants, Outputs, Params, STATIONS};

@@ -15,6 +15,7 @@
 //! system_jacobian.rs (analytic Jacobian, structured W solve), linalg.rs (small kernels),
 //! trig.rs (sin and cos together).
 
+#![forbid(unsafe_code)]
 // Numerical kernels index several arrays with one loop variable: index loops read like
 // the equations. `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also catches NaN.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]

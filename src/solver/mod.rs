@@ -13,6 +13,8 @@
 //!   and turned into bytes and back, so that a restored run continues bit for bit;
 //! - nothing is allocated per step: all workspace is allocated by `new`.
 
+#![forbid(unsafe_code)]
+
 pub mod dense;
 pub mod rodas4;
 pub mod state;
