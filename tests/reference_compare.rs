@@ -156,7 +156,7 @@ fn reference_compare_trajectories() {
 #[test]
 fn reference_compare_constants() {
     let mut csv = String::from("n,f_1,f_2,f_3,tau_D,tau_S,tau_L,EI,beta\n");
-    for n in [1usize, 3, 5, 20] {
+    for n in [1usize, 3, 5, 20, 50, 100] {
         let sim = Simulation::new(
             Params {
                 n,

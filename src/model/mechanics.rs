@@ -353,22 +353,33 @@ impl Chain {
     }
 
     /// Natural angular frequencies (rad/s, ascending) of the undamped chain linearized at
-    /// θ = 0 with joint stiffnesses `k`: the generalized eigenproblem K x = ω² M̂(0) x,
-    /// reduced with the Cholesky factor M̂ = L Lᵀ to the symmetric L⁻¹ K L⁻ᵀ (eq. 15).
-    /// `None` if M̂(0) is not positive definite (cannot happen for valid parameters).
+    /// θ = 0 with joint stiffnesses `k`: the generalized eigenproblem K x = ω² M̂(0) x
+    /// (eq. 15). K is diagonal, so it is solved as the symmetric K^-½ M̂ K^-½, whose
+    /// eigenvalues are 1/ω²: the low modes are its *largest* eigenvalues and come out to
+    /// full precision (reducing by the Cholesky factor of M̂ instead loses ~5e-10 of f_1
+    /// at n = 100). `None` if a stiffness or an eigenvalue is not positive (cannot happen
+    /// for valid parameters).
     pub fn natural_frequencies(&self, k: &[f64]) -> Option<Vec<f64>> {
         let n = self.n;
+        if k.iter().any(|&ki| !(ki > 0.0 && ki.is_finite())) {
+            return None;
+        }
         let mut chain = self.clone();
         let mut mhat = vec![0.0; n * n];
         chain.mass_matrix_theta(&vec![0.0; n], &mut mhat);
-        let m = nalgebra::DMatrix::from_row_slice(n, n, &mhat);
-        let l = m.cholesky()?.l();
-        let linv = l.try_inverse()?;
-        let kd = nalgebra::DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(k));
-        let c = &linv * kd * linv.transpose();
-        let c = 0.5 * (&c + c.transpose());
-        let eig = nalgebra::SymmetricEigen::new(c);
-        let mut w: Vec<f64> = eig.eigenvalues.iter().map(|&l| l.max(0.0).sqrt()).collect();
+        let d: Vec<f64> = k.iter().map(|&ki| 1.0 / ki.sqrt()).collect();
+        let b = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+            // symmetrized against rounding in the assembled M̂
+            0.5 * (mhat[i * n + j] + mhat[j * n + i]) * d[i] * d[j]
+        });
+        let eig = nalgebra::SymmetricEigen::new(b);
+        let mut w = Vec::with_capacity(n);
+        for &mu in eig.eigenvalues.iter() {
+            if !(mu > 0.0) {
+                return None;
+            }
+            w.push(1.0 / mu.sqrt());
+        }
         w.sort_by(|a, b| a.total_cmp(b));
         Some(w)
     }

@@ -51,7 +51,10 @@ EXPERIMENTS = {
 # sample agree to <= 2.5e-9 of range on square_n3. Dropping the h²/12 rotary-inertia term
 # (3e-5 of the inertia) from the reference makes square_n3 fail (E_kin off by 1e-5 of range).
 REL_RANGE_TOL = 1e-6
-CONST_RTOL = 1e-10
+CONST_RTOL = 1e-12
+# n = 50 and 100: where a Cholesky-reduced eigenproblem lost ~5e-10 of f_1 (the model now
+# solves K^-1/2 M K^-1/2, the reference takes the same route independently)
+CONST_NS = (1, 3, 5, 20, 50, 100)
 
 
 def _rust_backend():
@@ -69,7 +72,7 @@ def rust_results():
         res = {}
         for name, (p, F, inputs, h, steps) in EXPERIMENTS.items():
             res[name] = fmu_driver.run(fmu, p, F, inputs, h, steps)
-        res["constants"] = {n: fmu_driver.constants(fmu, RefParams(n=n)) for n in (1, 3, 5, 20)}
+        res["constants"] = {n: fmu_driver.constants(fmu, RefParams(n=n)) for n in CONST_NS}
         yield kind, res
         shutil.rmtree(fmu, ignore_errors=True)
         return
@@ -128,7 +131,7 @@ def test_trajectories_agree(rust_results, name):
 
 def test_constants_agree(rust_results):
     _, res = rust_results
-    for n in (1, 3, 5, 20):
+    for n in CONST_NS:
         ref = RefModel(RefParams(n=n)).constants()
         got = res["constants"][n]
         for k, v in ref.items():
