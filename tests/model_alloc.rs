@@ -4,34 +4,13 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+mod alloc_counter;
+
 use trilayer_fmu::model::{Actuator, Input, Outputs, Params};
 use trilayer_fmu::solver::OdeSystem;
 
-struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
-
-// SAFETY: forwards to the system allocator; only counts calls. (Test code, not the crate.)
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: same contract as the caller's.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
-        // SAFETY: same contract as the caller's.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: alloc_counter::Counting = alloc_counter::Counting;
 
 #[test]
 fn evaluations_do_not_allocate() {
@@ -60,7 +39,7 @@ fn evaluations_do_not_allocate() {
             }
             let mut f = vec![0.0; dim];
             let mut out = Outputs::default();
-            let before = ALLOCS.load(Ordering::SeqCst);
+            let before = alloc_counter::allocations();
             for _ in 0..3 {
                 a.rhs(0.1, &y, &mut f);
                 a.time_derivative(0.1, &y, &mut f);
@@ -71,7 +50,7 @@ fn evaluations_do_not_allocate() {
                 let _ = a.take_clamp_events();
             }
             assert_eq!(
-                ALLOCS.load(Ordering::SeqCst),
+                alloc_counter::allocations(),
                 before,
                 "n = {n}, massless = {massless}"
             );

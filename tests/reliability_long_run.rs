@@ -8,65 +8,14 @@
 
 mod fmi_common;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod alloc_counter;
 
 use fmi_common::*;
 
-/// The system allocator, counting live bytes per thread (alloc adds, dealloc subtracts
-/// on the thread that frees; the FMU runs on the test's thread only).
-struct Counting;
-
-thread_local! {
-    static LIVE: Cell<i64> = const { Cell::new(0) };
-}
-
-fn live() -> i64 {
-    LIVE.with(Cell::get)
-}
-
-fn add(n: usize, sign: i64) {
-    // `try_with`: the TLS slot may already be gone while a thread shuts down.
-    let _ = LIVE.try_with(|l| l.set(l.get() + sign * n as i64));
-}
-
-// SAFETY: every method forwards to `System` with the caller's arguments unchanged and
-// only updates a thread-local counter besides (which does not allocate).
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        // SAFETY: forwarded contract.
-        let p = unsafe { System.alloc(layout) };
-        if !p.is_null() {
-            add(layout.size(), 1);
-        }
-        p
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        add(layout.size(), -1);
-        // SAFETY: forwarded contract.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
-        // SAFETY: forwarded contract.
-        let p = unsafe { System.alloc_zeroed(layout) };
-        if !p.is_null() {
-            add(layout.size(), 1);
-        }
-        p
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        // SAFETY: forwarded contract.
-        let p = unsafe { System.realloc(ptr, layout, new_size) };
-        if !p.is_null() {
-            add(layout.size(), -1);
-            add(new_size, 1);
-        }
-        p
-    }
-}
-
+/// The system allocator, counting the live heap bytes of this thread (the FMU runs on the
+/// test's thread only).
 #[global_allocator]
-static ALLOC: Counting = Counting;
+static ALLOC: alloc_counter::Counting = alloc_counter::Counting;
 
 /// Relative residuals of the two balances of MODEL.md §6 (E_pot(0) = 0: kappa0 = 0).
 pub fn balances(fmu: &Fmu) -> (f64, f64) {
@@ -117,10 +66,10 @@ fn ten_thousand_steps_keep_the_balances_and_allocate_nothing_for_good() {
         assert_eq!(s, fmi2OK);
         // After one second of warm-up every buffer has its final size.
         if k == 1000 {
-            baseline = Some(live());
+            baseline = Some(alloc_counter::live_bytes());
         }
         if let Some(b) = baseline {
-            worst_growth = worst_growth.max(live() - b);
+            worst_growth = worst_growth.max(alloc_counter::live_bytes() - b);
         }
     }
     let (electrical, mechanical) = balances(&fmu);

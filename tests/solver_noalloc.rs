@@ -1,8 +1,7 @@
 //! No heap allocation per step: a counting global allocator (this test binary only)
 //! sees zero allocations during `advance_to` after set-up.
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
+mod alloc_counter;
 
 use nalgebra::DMatrix;
 use trilayer_fmu::model::Params;
@@ -10,37 +9,8 @@ use trilayer_fmu::simulation::Simulation;
 use trilayer_fmu::solver::{DenseSystem, Rodas4, Tolerances};
 use trilayer_fmu::variables::InputVar;
 
-struct Counting;
-
-thread_local! {
-    // Count only on the thread under test (the harness allocates on its own threads).
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-    static COUNT: Cell<u64> = const { Cell::new(0) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.with(|c| c.get()) {
-            COUNT.with(|n| n.set(n.get() + 1));
-        }
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.with(|c| c.get()) {
-            COUNT.with(|n| n.set(n.get() + 1));
-        }
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
 #[global_allocator]
-static GLOBAL: Counting = Counting;
+static GLOBAL: alloc_counter::Counting = alloc_counter::Counting;
 
 #[test]
 fn advance_to_allocates_nothing_after_set_up() {
@@ -66,7 +36,7 @@ fn advance_to_allocates_nothing_after_set_up() {
     s.reset(0.0, &[2.0, 0.0]);
     s.advance_to(&mut sys, 0.01, 100_000).unwrap(); // warm-up
 
-    COUNTING.with(|c| c.set(true));
+    let before = alloc_counter::allocations();
     let mut ok = true;
     for k in 2..=300 {
         ok &= s.advance_to(&mut sys, k as f64 * 0.01, 100_000).is_ok();
@@ -74,8 +44,7 @@ fn advance_to_allocates_nothing_after_set_up() {
             s.notify_discontinuity();
         }
     }
-    COUNTING.with(|c| c.set(false));
-    let allocations = COUNT.with(|n| n.get());
+    let allocations = alloc_counter::allocations() - before;
     assert!(ok);
     assert!(s.stats().steps > 300, "{:?}", s.stats());
     assert!(
@@ -98,8 +67,7 @@ fn do_step_of_the_trilayer_allocates_nothing() {
         let mut sim = Simulation::new(params, 1e-6, 0.0).unwrap();
         sim.set_input(InputVar::U, 1.1);
         sim.do_step(0.01).unwrap();
-        COUNT.with(|c| c.set(0));
-        COUNTING.with(|c| c.set(true));
+        let before = alloc_counter::allocations();
         let mut ok = true;
         for k in 0..400 {
             let u = if (k / 100) % 2 == 0 { 1.1 } else { -1.1 };
@@ -107,9 +75,19 @@ fn do_step_of_the_trilayer_allocates_nothing() {
             sim.set_input_derivative(InputVar::FTipY, 1e-6);
             ok &= sim.do_step(0.001).is_ok();
         }
-        COUNTING.with(|c| c.set(false));
-        let allocations = COUNT.with(|c| c.get());
+        let allocations = alloc_counter::allocations() - before;
         assert!(ok);
         assert_eq!(allocations, 0, "n = {n}");
     }
+}
+
+#[test]
+fn the_counter_sees_allocations_and_frees() {
+    // The zero-allocation assertions above mean something only if the counter counts.
+    let (calls, live) = (alloc_counter::allocations(), alloc_counter::live_bytes());
+    let v = std::hint::black_box(vec![0u8; 4096]);
+    assert_eq!(alloc_counter::allocations(), calls + 1);
+    assert_eq!(alloc_counter::live_bytes(), live + 4096);
+    drop(v);
+    assert_eq!(alloc_counter::live_bytes(), live);
 }
