@@ -3,8 +3,6 @@
 pub mod package;
 pub mod test;
 
-use std::path::Path;
-
 use crate::process::{banner, cargo, run};
 use crate::{model_description, read_text, readme, repo_root, venv, write_file, Error, Result};
 
@@ -97,34 +95,14 @@ pub fn demo() -> Result<()> {
 /// `cargo fmu bench`: the Rust benchmark of the solver helper and any Python benchmarks.
 pub fn bench() -> Result<()> {
     let root = repo_root();
-    if root.join("benches/simulation.rs").exists() {
-        banner("cargo bench --bench simulation");
-        run(cargo().args(["bench", "--bench", "simulation"]))?;
-    } else {
-        eprintln!("    benches/simulation.rs does not exist yet: no Rust benchmark to run");
-    }
-    let py_benches = python_files(&root.join("benches"));
-    if py_benches.is_empty() {
-        eprintln!("    no Python benchmarks (benches/*.py)");
-        return Ok(());
+    for bench in ["simulation", "long_run"] {
+        banner(&format!("cargo bench --bench {bench}"));
+        run(cargo().args(["bench", "--bench", bench]))?;
     }
     let fmu = package::package()?;
-    for b in py_benches {
-        banner(&format!("Python benchmark {}", b.display()));
-        run(venv::python().arg(&b).env("TRILAYER_FMU", &fmu))?;
-    }
-    Ok(())
-}
-
-/// The `*.py` files of a directory, sorted (none if it does not exist).
-pub fn python_files(dir: &Path) -> Vec<std::path::PathBuf> {
-    let mut v: Vec<_> = std::fs::read_dir(dir)
-        .map(|rd| {
-            rd.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| p.extension().is_some_and(|x| x == "py"))
-                .collect()
-        })
-        .unwrap_or_default();
-    v.sort();
-    v
+    banner("sweep benchmark: python -m trilayer_sweep bench (serial vs LocalCluster)");
+    run(venv::python()
+        .args(["-m", "trilayer_sweep", "bench"])
+        .current_dir(root.join("examples"))
+        .env("TRILAYER_FMU", &fmu))
 }
