@@ -129,7 +129,7 @@ pub fn test() -> Result<()> {
     Ok(())
 }
 
-/// Does any `test_*.py` under `dir` (recursively) mention `needle`?
+/// Print the wall time of every step run so far.
 fn report(times: &[(&str, f64)]) {
     eprintln!("\nstep times:");
     for (name, t) in times {
