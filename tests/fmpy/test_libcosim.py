@@ -27,8 +27,10 @@ def libcosim_run(fmu_path, vrs):
         from libcosimpy.CosimSlave import CosimLocalSlave
         from libcosimpy._internal import get_last_error_message
         from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    except Exception as e:  # pragma: no cover - reported, never silent
-        pytest.skip(f"libcosimpy cannot be imported here: {e!r}")
+    except Exception as e:  # pragma: no cover
+        # libcosimpy is pinned in requirements.txt: without it the second-importer check
+        # would pass by skipping, so a broken install is a failure.
+        pytest.fail(f"libcosimpy (requirements.txt) cannot be imported: {e!r}")
 
     log_output_level(CosimLogLevel.WARNING)  # libcosim's debug log names every FMI call
     execution = CosimExecution.from_step_size(step_size=STEP_NS)
