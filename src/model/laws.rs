@@ -72,12 +72,7 @@ impl ClampedPoly {
     pub fn raw(&self, a: f64) -> (f64, f64, f64) {
         let a2 = a * a;
         let a4 = a2 * a2;
-        let e = |c: &[f64; 7]| {
-            // Plain products: `mul_add` is a libm call unless the target has FMA.
-            let lo = (c[1] * a + c[0]) + a2 * (c[3] * a + c[2]);
-            let hi = (c[5] * a + c[4]) + a2 * c[6];
-            a4 * hi + lo
-        };
+        let e = |c: &[f64; 7]| estrin(c, a, a2, a4);
         (e(&self.coeffs), e(&self.d1), e(&self.d2))
     }
 
@@ -87,11 +82,7 @@ impl ClampedPoly {
         let ac = a.clamp(self.lo, self.hi);
         let a2 = ac * ac;
         let a4 = a2 * a2;
-        let e = |c: &[f64; 7]| {
-            let lo = (c[1] * ac + c[0]) + a2 * (c[3] * ac + c[2]);
-            let hi = (c[5] * ac + c[4]) + a2 * c[6];
-            a4 * hi + lo
-        };
+        let e = |c: &[f64; 7]| estrin(c, ac, a2, a4);
         let d = if ac == a { e(&self.d1) } else { 0.0 };
         (e(&self.coeffs), d)
     }
@@ -185,6 +176,16 @@ impl ClampedPoly {
         }
         min
     }
+}
+
+/// Estrin's scheme for the zero-padded degree-6 polynomial `c` at `a`, given `a2 = a²` and
+/// `a4 = a⁴` (shared by the value and derivative polynomials). Plain products: `mul_add`
+/// is a libm call unless the target has FMA.
+#[inline(always)]
+fn estrin(c: &[f64; 7], a: f64, a2: f64, a4: f64) -> f64 {
+    let lo = (c[1] * a + c[0]) + a2 * (c[3] * a + c[2]);
+    let hi = (c[5] * a + c[4]) + a2 * c[6];
+    a4 * hi + lo
 }
 
 /// Law values at one local voltage `u`; every derivative is with respect to `u`.
