@@ -202,15 +202,10 @@ pub fn guarded_instantiate(
 
 // ---- argument helpers ------------------------------------------------------------------
 
-/// `ptr[0..n]` as a slice; NULL is fine only with `n == 0`.
-///
-/// # Safety
-/// If non-null, `ptr` points to `n` initialized, aligned `T`s that stay valid and are not
-/// written during the call (the FMI contract for input arrays).
-pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, arg: &str) -> Result<&'a [T], Failure> {
-    if n == 0 {
-        return Ok(&[]);
-    }
+/// What `slice` and `slice_mut` require of a non-empty array: non-null, aligned, and
+/// `n` elements no larger than `isize::MAX` bytes (the preconditions of `from_raw_parts`
+/// this code can check).
+fn check_array<T>(ptr: *const T, n: usize, arg: &str) -> Result<(), Failure> {
     if ptr.is_null() {
         return Err(Failure::error(format!(
             "argument {arg} is NULL but its length is {n}"
@@ -225,6 +220,19 @@ pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, arg: &str) -> Result<&'a [T]
             "argument {arg}: invalid pointer or length {n}"
         )));
     }
+    Ok(())
+}
+
+/// `ptr[0..n]` as a slice; NULL is fine only with `n == 0`.
+///
+/// # Safety
+/// If non-null, `ptr` points to `n` initialized, aligned `T`s that stay valid and are not
+/// written during the call (the FMI contract for input arrays).
+pub unsafe fn slice<'a, T>(ptr: *const T, n: usize, arg: &str) -> Result<&'a [T], Failure> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    check_array(ptr, n, arg)?;
     // SAFETY: non-null, aligned, size fits isize; validity per the caller's contract.
     Ok(unsafe { std::slice::from_raw_parts(ptr, n) })
 }
@@ -237,20 +245,7 @@ pub unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize, arg: &str) -> Result<&'a m
     if n == 0 {
         return Ok(&mut []);
     }
-    if ptr.is_null() {
-        return Err(Failure::error(format!(
-            "argument {arg} is NULL but its length is {n}"
-        )));
-    }
-    if !ptr.is_aligned()
-        || n.checked_mul(size_of::<T>())
-            .filter(|&b| b <= isize::MAX as usize)
-            .is_none()
-    {
-        return Err(Failure::error(format!(
-            "argument {arg}: invalid pointer or length {n}"
-        )));
-    }
+    check_array(ptr.cast_const(), n, arg)?;
     // SAFETY: non-null, aligned, size fits isize; validity and exclusivity per the caller.
     Ok(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
 }
