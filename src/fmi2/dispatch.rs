@@ -228,7 +228,8 @@ impl Instance {
     ) -> FmiResult {
         check_lengths(vrs.len(), values.len())?;
         check_lengths(vrs.len(), orders.len())?;
-        let mut inputs = Vec::with_capacity(vrs.len());
+        // All or nothing without allocating: check into a copy, commit it at the end.
+        let mut slopes = self.d.slopes;
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
             let v = lookup(vr, VarType::Real)?;
             let Slot::Input(which) = v.slot else {
@@ -249,11 +250,9 @@ impl Instance {
                     v.name
                 )));
             }
-            inputs.push(which);
+            slopes[which.index()] = x;
         }
-        for (which, &x) in inputs.into_iter().zip(values) {
-            self.d.slopes[which.index()] = x;
-        }
+        self.d.slopes = slopes;
         Ok(fmi2OK)
     }
 }
