@@ -96,19 +96,7 @@ impl Chain {
                 bmat[j * n + m] += bmat[j * n + m + 1];
             }
         }
-        for m in 0..n {
-            for j in 0..n {
-                col[j] = bmat[j * n + m];
-            }
-            col[m] -= k[m];
-            if m > 0 {
-                col[m - 1] += k[m];
-            }
-            self.solve_phi_to_theta(col);
-            for j in 0..n {
-                jt[j * n + m] = col[j];
-            }
-        }
+        self.solve_columns(bmat, k, jt, col);
         // −∂c/∂φ̇ S, then the damping torques.
         for j in 0..n {
             for m in 0..n {
@@ -119,17 +107,25 @@ impl Chain {
                 bmat[j * n + m] += bmat[j * n + m + 1];
             }
         }
+        self.solve_columns(bmat, c, jw, col);
+    }
+
+    /// `out[:, m] ← S⁻¹A⁻¹ (bmat[:, m] − d_m S⁻ᵀ e_m)` for every column m, with
+    /// S⁻ᵀ e_m = e_m − e_{m−1}: the solves of `acceleration_jacobian` for a diagonal
+    /// torque derivative ∂τ_m/∂x_m = −d_m (stiffness k or damping c).
+    fn solve_columns(&self, bmat: &[f64], d: &[f64], out: &mut [f64], col: &mut [f64]) {
+        let n = self.n;
         for m in 0..n {
             for j in 0..n {
                 col[j] = bmat[j * n + m];
             }
-            col[m] -= c[m];
+            col[m] -= d[m];
             if m > 0 {
-                col[m - 1] += c[m];
+                col[m - 1] += d[m];
             }
             self.solve_phi_to_theta(col);
             for j in 0..n {
-                jw[j * n + m] = col[j];
+                out[j * n + m] = col[j];
             }
         }
     }
