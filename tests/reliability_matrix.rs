@@ -203,6 +203,11 @@ fn set_state_from_n3(f: &Fmu) -> fmi2Status {
 #[test]
 fn misuse_matrix_part_1() {
     let cases = cases();
-    assert!(cases.len() >= 80, "{} cases", cases.len());
+    // README.md and docs/reliability.md state the case counts (97 + 13 + 28 = 138).
+    assert_eq!(
+        cases.len(),
+        97,
+        "update the counts in README.md and docs/reliability.md"
+    );
     run_matrix(&cases);
 }
