@@ -58,14 +58,12 @@ const SAFETY: f64 = 0.9;
 /// Limits of the step-size ratio h_new/h (RADAU5 ~[0.2, 8]; SUNDIALS ~[0.1?, 10]).
 const RATIO_MIN: f64 = 0.2;
 const RATIO_MAX: f64 = 6.0;
-/// Keep h when the proposed ratio lies in [KEEP_LO, KEEP_HI]. RADAU5 keeps h for ratios in
-/// [1.0, 1.2] so that its factorization can be reused; Rodas4 takes a fresh Jacobian, and
-/// so a fresh factorization, at every step, and the band only costs steps: measured on
-/// the default experiment, [1.0, 1.2] took 5 % more steps at rtol 1e-6 (1366 vs 1293)
-/// and 11 % at 1e-10 (19902 vs 17937) for the same error. Hence the band is empty; a
-/// method that reuses its factorization (a W-method) would set KEEP_HI = 1.2.
-const KEEP_LO: f64 = 1.0;
-const KEEP_HI: f64 = 1.0;
+// No "keep h" band: RADAU5 keeps h for ratios h_new/h in [1.0, 1.2] so that its
+// factorization can be reused; Rodas4 takes a fresh Jacobian, and so a fresh
+// factorization, at every step, and the band only costs steps: measured on the default
+// experiment, [1.0, 1.2] took 5 % more steps at rtol 1e-6 (1366 vs 1293) and 11 % at
+// 1e-10 (19902 vs 17937) for the same error. A method that reuses its factorization (a
+// W-method) would add the band back in `accept`.
 /// A step predicted to cross a kink of f (`OdeSystem::kink_fraction`) at the fraction s
 /// of the path y → y + h f(y) is cut to h·s·KINK_PAST: it ends just past the kink, so the
 /// Jacobian of its start holds for almost all of it, and the next step starts on the far
@@ -528,10 +526,6 @@ impl Rodas4 {
             h_new = h_new.min(h);
         }
         c.flags = (c.flags | FLAG_HISTORY) & !FLAG_REJECTED;
-        let ratio = h_new / h;
-        if (KEEP_LO..=KEEP_HI).contains(&ratio) {
-            h_new = h;
-        }
         // A step shortened to land on t_end says little about the step the solution
         // allows: carry the earlier proposal over, unless this step's error forbids it.
         if last && h < h_proposed {
