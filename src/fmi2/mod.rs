@@ -25,9 +25,9 @@
 //!   applies to the next fmi2DoStep only, then is 0 again; fmi2SetReal of the same input
 //!   does not clear it (importers call the two in either order). After a ramped step the
 //!   input holds its value at the end of the step (readable with fmi2GetReal).
-//! - **Output derivatives** are not provided (no maxOutputDerivativeOrder in the
+//! - **Output derivatives** are not provided (`maxOutputDerivativeOrder="0"` in the
 //!   modelDescription): fmi2GetRealOutputDerivatives logs that and returns fmi2Error, as
-//!   does fmi2GetDirectionalDerivative (no providesDirectionalDerivative).
+//!   does fmi2GetDirectionalDerivative (`providesDirectionalDerivative="false"`).
 //! - **FMU states across instances.** An FMU state holds the whole instance state,
 //!   parameters included, so SetFMUstate of a state taken from any instance of this FMU
 //!   (any `n`) works: the instance takes over those parameters. Serialized bytes carry no

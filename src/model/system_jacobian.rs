@@ -290,8 +290,9 @@ impl Actuator {
         dfdt[e + 6] = du * s_mod;
     }
 
-    /// The full analytic Jacobian ∂f/∂y at (t, y) as a dense matrix (tests, and importers
-    /// that want it); `jac` is resized to dim × dim if needed.
+    /// The full analytic Jacobian ∂f/∂y at (t, y) as a dense matrix (tests and Rust users
+    /// of the crate; the FMU does not export it: `providesDirectionalDerivative="false"`);
+    /// `jac` is resized to dim × dim if needed.
     pub fn dense_jacobian(&mut self, t: f64, y: &[f64], jac: &mut nalgebra::DMatrix<f64>) {
         let n = self.n;
         let dim = self.dim;

@@ -7,7 +7,8 @@
 //!
 //! Contract (shared by every module; see also `src/simulation.rs`):
 //! - `advance_to(sys, t_end, max_steps)` integrates from the current time to exactly
-//!   `t_end`, never past it, and returns the statistics of the call;
+//!   `t_end`, never past it (`Ok(())` or a [`SolverError`]); the work done is counted in
+//!   the cumulative [`Stats`] of `stats()`;
 //! - on any error the last accepted state (time, `y`, step size) is left intact;
 //! - the complete integrator state is plain data ([`IntegratorState`]) that can be copied
 //!   and turned into bytes and back, so that a restored run continues bit for bit;
