@@ -69,4 +69,4 @@ def test_libcosim_agrees_with_fmpy(fmu_path, md, vrs):
         a, b = cosim[:, j], ref[name][1:]
         scale = np.max(np.abs(b))
         err = np.max(np.abs(a - b)) / scale
-        assert err <= 1e-5, (name, err)
+        assert err <= 1e-10, (name, err)  # measured ≈ 2e-13

@@ -54,10 +54,13 @@ def test_energy_balances_hold(result):
     # exact identities of the equations (MODEL.md §6), to solver accuracy
     w_in = result["W_in"]
     el = w_in - result["W_joule"] - result["E_el"]
-    assert np.max(np.abs(el)) <= 1e-4 * np.max(np.abs(w_in))
+    # measured 5.5e-15: the integrands of W_in, W_joule and E_el balance exactly, so only
+    # rounding is left
+    assert np.max(np.abs(el)) <= 1e-12 * np.max(np.abs(w_in))
     lhs = result["W_act"] + result["W_ext"]
     rhs = result["E_kin"] + result["E_pot"] + result["W_damp"] - result["W_mod"]
-    assert np.max(np.abs(lhs - rhs)) <= 1e-3 * np.max(np.abs(result["W_act"]))
+    # measured 7.1e-8 at rtol 1e-6 (E_kin and E_pot are states, the others integrals)
+    assert np.max(np.abs(lhs - rhs)) <= 1e-6 * np.max(np.abs(result["W_act"]))
 
 
 def test_input_is_what_fmpy_applied(result):
