@@ -1,8 +1,8 @@
 """FMPy's run of the FMU equals the reference result packed in the FMU, which the packager
 computed with the safe simulation core (build/src/experiment.rs) on the same
 communication points with the same sample-and-hold input. Same code, same inputs, same
-steps: the numbers must agree to rounding (1e-12 of each output's range), and in practice
-bit for bit."""
+steps: the numbers agree bit for bit (the CSV holds shortest round-trip decimals, so
+reading it back gives the exact doubles)."""
 
 import csv
 import io
@@ -36,5 +36,5 @@ def test_fmpy_equals_the_safe_core(fmu_path, md):
         a, b = res[name], ref[name]
         scale = max(np.max(np.abs(b)), 1e-300)
         worst[name] = np.max(np.abs(a - b)) / scale
-    bad = {n: w for n, w in worst.items() if not w <= 1e-12}
+    bad = {n: w for n, w in worst.items() if w != 0.0}
     assert not bad, f"outputs that differ from the reference (relative to their range): {bad}"
