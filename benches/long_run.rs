@@ -71,21 +71,7 @@ fn main() {
         "-"
     );
     for k in 0..total {
-        let t = k as f64 * h;
-        let u = (2.0 * std::f64::consts::PI * t).sin();
-        assert_eq!(fmu.set_real(&[vr_u], &[u]), fmi2OK);
-        let s = fmu.do_step(t, h);
-        assert_eq!(s, fmi2OK, "step {k}: {:?}", fmu.messages());
-        // SAFETY: both arrays hold out_vrs.len() elements.
-        let s = unsafe {
-            trilayer_fmu::fmi2::exports::fmi2GetReal(
-                fmu.c,
-                out_vrs.as_ptr(),
-                out_vrs.len(),
-                out.as_mut_ptr(),
-            )
-        };
-        assert_eq!(s, fmi2OK);
+        fmu.sine_drive_step(k, h, vr_u, &out_vrs, &mut out);
         if (k + 1) % chunk == 0 {
             chunk_times.push(chunk_start.elapsed().as_secs_f64() / chunk as f64);
             chunk_start = Instant::now();

@@ -49,21 +49,7 @@ fn ten_thousand_steps_keep_the_balances_and_allocate_nothing_for_good() {
     let mut baseline = None;
     let mut worst_growth = 0;
     for k in 0..n {
-        let t = k as f64 * h;
-        let u = (2.0 * std::f64::consts::PI * t).sin();
-        assert_eq!(fmu.set_real(&[vr_u], &[u]), fmi2OK);
-        let s = fmu.do_step(t, h);
-        assert_eq!(s, fmi2OK, "step {k}: {:?}", fmu.messages());
-        // SAFETY: both arrays hold out_vrs.len() elements.
-        let s = unsafe {
-            trilayer_fmu::fmi2::exports::fmi2GetReal(
-                fmu.c,
-                out_vrs.as_ptr(),
-                out_vrs.len(),
-                out.as_mut_ptr(),
-            )
-        };
-        assert_eq!(s, fmi2OK);
+        fmu.sine_drive_step(k, h, vr_u, &out_vrs, &mut out);
         // After one second of warm-up every buffer has its final size.
         if k == 1000 {
             baseline = Some(alloc_counter::live_bytes());

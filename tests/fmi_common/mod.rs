@@ -250,6 +250,24 @@ impl Fmu {
         (s, out)
     }
 
+    /// `fmi2GetReal` into a caller's buffer (no allocation: the long-run and 1 kHz loops).
+    pub fn get_real_into(&self, vrs: &[u32], out: &mut [f64]) -> fmi2Status {
+        assert_eq!(vrs.len(), out.len());
+        // SAFETY: both arrays hold vrs.len() elements.
+        unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) }
+    }
+
+    /// Step k of the 1 kHz control-loop drive of issue 4 item 5: U = sin(2π t) set at
+    /// t = k·h, one `fmi2DoStep` of h, then every output in `out_vrs` read into `out`.
+    pub fn sine_drive_step(&self, k: usize, h: f64, vr_u: u32, out_vrs: &[u32], out: &mut [f64]) {
+        let t = k as f64 * h;
+        let u = (2.0 * std::f64::consts::PI * t).sin();
+        assert_eq!(self.set_real(&[vr_u], &[u]), fmi2OK);
+        let s = self.do_step(t, h);
+        assert_eq!(s, fmi2OK, "step {k}: {:?}", self.messages());
+        assert_eq!(self.get_real_into(out_vrs, out), fmi2OK);
+    }
+
     pub fn real(&self, name: &str) -> f64 {
         let (s, v) = self.get_real(&[vr(name)]);
         assert_eq!(s, fmi2OK, "get {name}: {:?}", self.messages());
