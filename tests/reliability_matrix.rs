@@ -4,6 +4,7 @@
 //! the runner and the after-error rule it asserts are in tests/reliability_common/.
 
 mod fmi_common;
+#[macro_use]
 mod reliability_common;
 
 use std::ptr::{null, null_mut};
@@ -17,31 +18,6 @@ static FOREIGN: [u64; 8] = [0; 8];
 
 fn foreign() -> *mut std::ffi::c_void {
     FOREIGN.as_ptr() as *mut std::ffi::c_void
-}
-
-macro_rules! case {
-    ($name:literal, $setup:expr, $call:expr, $status:expr, $log:expr, $after:expr) => {
-        Case {
-            name: $name,
-            setup: $setup,
-            call: $call,
-            status: $status,
-            log: $log,
-            check: None,
-            after: $after,
-        }
-    };
-    ($name:literal, $setup:expr, $call:expr, $status:expr, $log:expr, $after:expr, $check:expr) => {
-        Case {
-            name: $name,
-            setup: $setup,
-            call: $call,
-            status: $status,
-            log: $log,
-            check: Some($check),
-            after: $after,
-        }
-    };
 }
 
 const CS: fmi2Type = fmi2CoSimulation;

@@ -6,23 +6,10 @@
 //! runs (tests/reliability_common/ explains the after-error rule).
 
 mod fmi_common;
+#[macro_use]
 mod reliability_common;
 
 use reliability_common::{After::*, Setup::*, *};
-
-macro_rules! case {
-    ($name:literal, $setup:expr, $call:expr, $status:expr, $log:expr, $after:expr) => {
-        Case {
-            name: $name,
-            setup: $setup,
-            call: $call,
-            status: $status,
-            log: $log,
-            check: None,
-            after: $after,
-        }
-    };
-}
 
 /// One rule of MODEL.md: parameters set, then exit refuses with `$log` (which names
 /// the parameter).

@@ -46,6 +46,33 @@ pub enum After {
     NoInstance,
 }
 
+/// A [`Case`] of the matrix: `case!(name, setup, call, status, log, after [, check])`.
+#[allow(unused_macros)]
+macro_rules! case {
+    ($name:literal, $setup:expr, $call:expr, $status:expr, $log:expr, $after:expr) => {
+        Case {
+            name: $name,
+            setup: $setup,
+            call: $call,
+            status: $status,
+            log: $log,
+            check: None,
+            after: $after,
+        }
+    };
+    ($name:literal, $setup:expr, $call:expr, $status:expr, $log:expr, $after:expr, $check:expr) => {
+        Case {
+            name: $name,
+            setup: $setup,
+            call: $call,
+            status: $status,
+            log: $log,
+            check: Some($check),
+            after: $after,
+        }
+    };
+}
+
 pub struct Case {
     pub name: &'static str,
     pub setup: Setup,
