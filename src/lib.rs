@@ -7,7 +7,8 @@
 //! - [`solver`]: the stiff Rosenbrock integrator, safe Rust, knows no physics;
 //! - [`simulation`]: model + solver + inputs: one co-simulation instance's numerics;
 //! - [`variables`]: the single source of truth for every FMI variable;
-//! - `fmi2`: the C ABI, the one module allowed raw-pointer code, knows no physics. Every other
+//! - `fmi2`, `fmi3`: the C ABIs of FMI 2.0 and FMI 3.0 (one library exports both), the
+//!   modules allowed raw-pointer code, knowing no physics. Every other
 //!   module carries `#![forbid(unsafe_code)]`.
 
 pub mod model;
@@ -16,3 +17,4 @@ pub mod solver;
 pub mod variables;
 
 pub mod fmi2;
+pub mod fmi3;

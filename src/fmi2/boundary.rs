@@ -80,7 +80,7 @@ pub unsafe fn free_component(c: fmi2Component) {
     }
 }
 
-fn panic_text(payload: &(dyn Any + Send)) -> String {
+pub fn panic_text(payload: &(dyn Any + Send)) -> String {
     if let Some(s) = payload.downcast_ref::<&str>() {
         (*s).to_string()
     } else if let Some(s) = payload.downcast_ref::<String>() {
@@ -90,7 +90,7 @@ fn panic_text(payload: &(dyn Any + Send)) -> String {
     }
 }
 
-fn category_of(status: fmi2Status) -> Category {
+pub fn category_of(status: fmi2Status) -> Category {
     match status {
         fmi2Warning => Category::StatusWarning,
         fmi2Discard => Category::StatusDiscard,

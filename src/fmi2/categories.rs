@@ -65,6 +65,56 @@ impl Category {
     }
 }
 
+/// Which categories reach the importer: the filtering both FMI layers' loggers share.
+///
+/// Messages of `logStatusError` and `logStatusFatal` always pass; every other category
+/// has an on/off flag. At instantiation the status categories `logStatusWarning` and
+/// `logStatusDiscard` are on (they explain a non-OK return status, and FMPy never calls
+/// SetDebugLogging), the debug categories (`logSolver`) follow `loggingOn`.
+#[derive(Clone, Debug)]
+pub struct Filter {
+    enabled: [bool; Category::ALL.len()],
+}
+
+impl Filter {
+    pub fn new(logging_on: bool) -> Filter {
+        let mut enabled = [logging_on; Category::ALL.len()];
+        enabled[Category::StatusWarning.index()] = true;
+        enabled[Category::StatusDiscard.index()] = true;
+        Filter { enabled }
+    }
+
+    pub fn passes(&self, category: Category) -> bool {
+        category.always_logged() || self.enabled[category.index()]
+    }
+
+    /// SetDebugLogging: `(on, [])` sets every flag, a list only the listed ones. `Err`
+    /// names an unknown category (then nothing changes).
+    pub fn set(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+        if categories.is_empty() {
+            self.enabled = [on; Category::ALL.len()];
+            return Ok(());
+        }
+        let mut found = Vec::with_capacity(categories.len());
+        for name in categories {
+            match Category::from_name(name) {
+                Some(c) => found.push(c),
+                None => {
+                    let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
+                    return Err(format!(
+                        "unknown log category \"{name}\" (known: {})",
+                        known.join(", ")
+                    ));
+                }
+            }
+        }
+        for c in found {
+            self.enabled[c.index()] = on;
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,17 +3,12 @@
 //! escape, `##` a literal '#'), so no text of ours is ever read as a printf format
 //! (docs/importers.md, item 10).
 //!
-//! Filtering (documented behaviour, FMI 2.0 leaves it to the FMU): messages of
-//! `logStatusError` and `logStatusFatal` are always passed on; every other category has
-//! an on/off flag. At `fmi2Instantiate` the status categories `logStatusWarning` and
-//! `logStatusDiscard` are on (they explain a non-OK return status, and FMPy never calls
-//! `fmi2SetDebugLogging`), the debug categories (`logSolver`) follow `loggingOn`.
-//! `fmi2SetDebugLogging(on, 0, _)` sets every flag to `on`; with a list it sets the
-//! listed flags only.
+//! Filtering (documented behaviour, FMI 2.0 leaves it to the FMU) is the
+//! [`Filter`] of `categories.rs`, shared with the FMI 3.0 logger.
 
 use std::ffi::CString;
 
-use super::categories::Category;
+use super::categories::{Category, Filter};
 use super::types::{
     fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status,
 };
@@ -23,21 +18,18 @@ pub struct Logger {
     env: fmi2ComponentEnvironment,
     /// The copied instance name (the importer may free its string after instantiate).
     instance_name: CString,
-    enabled: [bool; Category::ALL.len()],
+    filter: Filter,
 }
 
 impl Logger {
     /// A logger for the given callbacks (`callbacks.logger` may be NULL: then nothing is
     /// logged). `instance_name` is copied.
     pub fn new(callbacks: &fmi2CallbackFunctions, instance_name: &str, logging_on: bool) -> Logger {
-        let mut enabled = [logging_on; Category::ALL.len()];
-        enabled[Category::StatusWarning.index()] = true;
-        enabled[Category::StatusDiscard.index()] = true;
         Logger {
             callback: callbacks.logger,
             env: callbacks.componentEnvironment,
             instance_name: to_c_text(instance_name),
-            enabled,
+            filter: Filter::new(logging_on),
         }
     }
 
@@ -47,32 +39,12 @@ impl Logger {
 
     /// Would a message of this category reach the importer?
     pub fn is_enabled(&self, category: Category) -> bool {
-        self.callback.is_some() && (category.always_logged() || self.enabled[category.index()])
+        self.callback.is_some() && self.filter.passes(category)
     }
 
     /// `fmi2SetDebugLogging`: `Err` names an unknown category (then nothing changes).
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
-        if categories.is_empty() {
-            self.enabled = [on; Category::ALL.len()];
-            return Ok(());
-        }
-        let mut found = Vec::with_capacity(categories.len());
-        for name in categories {
-            match Category::from_name(name) {
-                Some(c) => found.push(c),
-                None => {
-                    let known: Vec<&str> = Category::ALL.iter().map(|c| c.name()).collect();
-                    return Err(format!(
-                        "unknown log category \"{name}\" (known: {})",
-                        known.join(", ")
-                    ));
-                }
-            }
-        }
-        for c in found {
-            self.enabled[c.index()] = on;
-        }
-        Ok(())
+        self.filter.set(on, categories)
     }
 
     /// Pass one message to the importer's logger, if it has one and the category is on.
@@ -105,6 +77,6 @@ impl Logger {
 
 /// A C string of `text`; an interior NUL (impossible in our own messages, possible in an
 /// echoed importer string) is shown as `\0` instead of truncating the message.
-fn to_c_text(text: &str) -> CString {
+pub fn to_c_text(text: &str) -> CString {
     CString::new(text.replace('\0', "\\0")).unwrap_or_default()
 }

@@ -1,0 +1,653 @@
+//! The FMI 3.0 functions that do not apply to this Co-Simulation FMU: Model Exchange,
+//! Scheduled Execution, clocks, Event Mode, Configuration Mode, variable dependencies and
+//! partial derivatives. Each one logs why it does not apply and returns fmi3Error (the
+//! two other instantiate functions: NULL), so by the FMI 3.0 rule the instance is then
+//! Terminated. None of their array arguments is read. At the bottom: every one of the 75
+//! exports against its type of fmi3FunctionTypes.h, checked at compile time.
+//!
+//! Safety contract: as in `exports.rs`.
+#![allow(non_snake_case)]
+
+use std::ptr::null_mut;
+
+use crate::fmi2::categories::Category;
+use crate::fmi2::boundary::text;
+
+use super::boundary::guarded;
+use super::exports::*;
+use super::logger::Logger;
+use super::state_machine::Call;
+use super::types::fmi3Status::{self, *};
+use super::types::*;
+
+/// Log why an instantiate function other than Co-Simulation returns NULL.
+///
+/// # Safety
+/// `instanceName` is NULL or NUL-terminated.
+unsafe fn refuse_instantiate(
+    function: &str,
+    why: &str,
+    instanceName: fmi3String,
+    loggingOn: bool,
+    env: fmi3InstanceEnvironment,
+    logMessage: Option<fmi3LogMessageCallback>,
+) -> fmi3Instance {
+    // SAFETY: forwarded contract; `text` checks NULL.
+    let name = unsafe { text(instanceName, "instanceName") }.unwrap_or("");
+    let _ = std::panic::catch_unwind(|| {
+        Logger::new(logMessage, env, name, loggingOn).log(
+            fmi3Error,
+            Category::StatusError,
+            &format!("{function}: {why}"),
+        )
+    });
+    null_mut()
+}
+
+/// Model Exchange is not supported: logs why and returns NULL.
+///
+/// # Safety
+/// Strings are NULL or NUL-terminated; a non-NULL `logMessage` is callable.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3InstantiateModelExchange(
+    instanceName: fmi3String,
+    _instantiationToken: fmi3String,
+    _resourcePath: fmi3String,
+    _visible: fmi3Boolean,
+    loggingOn: fmi3Boolean,
+    instanceEnvironment: fmi3InstanceEnvironment,
+    logMessage: Option<fmi3LogMessageCallback>,
+) -> fmi3Instance {
+    // SAFETY: forwarded contract.
+    unsafe {
+        refuse_instantiate(
+            "fmi3InstantiateModelExchange",
+            "Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)",
+            instanceName,
+            loggingOn,
+            instanceEnvironment,
+            logMessage,
+        )
+    }
+}
+
+/// Scheduled Execution is not supported: logs why and returns NULL.
+///
+/// # Safety
+/// Strings are NULL or NUL-terminated; a non-NULL `logMessage` is callable.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
+    instanceName: fmi3String,
+    _instantiationToken: fmi3String,
+    _resourcePath: fmi3String,
+    _visible: fmi3Boolean,
+    loggingOn: fmi3Boolean,
+    instanceEnvironment: fmi3InstanceEnvironment,
+    logMessage: Option<fmi3LogMessageCallback>,
+    _clockUpdate: Option<fmi3ClockUpdateCallback>,
+    _lockPreemption: Option<fmi3LockPreemptionCallback>,
+    _unlockPreemption: Option<fmi3UnlockPreemptionCallback>,
+) -> fmi3Instance {
+    // SAFETY: forwarded contract.
+    unsafe {
+        refuse_instantiate(
+            "fmi3InstantiateScheduledExecution",
+            "Scheduled Execution is not supported: this FMU is Co-Simulation only",
+            instanceName,
+            loggingOn,
+            instanceEnvironment,
+            logMessage,
+        )
+    }
+}
+
+/// Not provided: this FMU has no Event Mode (eventModeUsed is refused at instantiation).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterEventMode(
+    instance: fmi3Instance,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::EnterEventMode, |i| i.not_provided("this FMU has no Event Mode (eventModeUsed is refused at instantiation)")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetClock(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _values: *mut fmi3Clock,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetClock, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetClock(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _values: *const fmi3Clock,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::SetClock, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
+    instance: fmi3Instance,
+    _valueReference: fmi3ValueReference,
+    _nDependencies: *mut usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetNumberOfVariableDependencies, |i| i.not_provided("the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared)")) }
+}
+
+/// Not provided: the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetVariableDependencies(
+    instance: fmi3Instance,
+    _dependent: fmi3ValueReference,
+    _elementIndicesOfDependent: *mut usize,
+    _independents: *mut fmi3ValueReference,
+    _elementIndicesOfIndependents: *mut usize,
+    _dependencyKinds: *mut fmi3DependencyKind,
+    _nDependencies: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetVariableDependencies, |i| i.not_provided("the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared)")) }
+}
+
+/// Not provided: this FMU declares no providesDirectionalDerivative.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
+    instance: fmi3Instance,
+    _unknowns: *const fmi3ValueReference,
+    _nUnknowns: usize,
+    _knowns: *const fmi3ValueReference,
+    _nKnowns: usize,
+    _seed: *const fmi3Float64,
+    _nSeed: usize,
+    _sensitivity: *mut fmi3Float64,
+    _nSensitivity: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetDirectionalDerivative, |i| i.not_provided("this FMU declares no providesDirectionalDerivative")) }
+}
+
+/// Not provided: this FMU declares no providesAdjointDerivatives.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetAdjointDerivative(
+    instance: fmi3Instance,
+    _unknowns: *const fmi3ValueReference,
+    _nUnknowns: usize,
+    _knowns: *const fmi3ValueReference,
+    _nKnowns: usize,
+    _seed: *const fmi3Float64,
+    _nSeed: usize,
+    _sensitivity: *mut fmi3Float64,
+    _nSensitivity: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetAdjointDerivative, |i| i.not_provided("this FMU declares no providesAdjointDerivatives")) }
+}
+
+/// Not provided: this FMU has no structural parameters, so no Configuration Mode.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterConfigurationMode(
+    instance: fmi3Instance,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::EnterConfigurationMode, |i| i.not_provided("this FMU has no structural parameters, so no Configuration Mode")) }
+}
+
+/// Not provided: this FMU has no structural parameters, so no Configuration Mode.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3ExitConfigurationMode(
+    instance: fmi3Instance,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::ExitConfigurationMode, |i| i.not_provided("this FMU has no structural parameters, so no Configuration Mode")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetIntervalDecimal(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _intervals: *mut fmi3Float64,
+    _qualifiers: *mut fmi3IntervalQualifier,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetIntervalDecimal, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetIntervalFraction(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _counters: *mut fmi3UInt64,
+    _resolutions: *mut fmi3UInt64,
+    _qualifiers: *mut fmi3IntervalQualifier,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetIntervalFraction, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetShiftDecimal(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _shifts: *mut fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetShiftDecimal, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetShiftFraction(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _counters: *mut fmi3UInt64,
+    _resolutions: *mut fmi3UInt64,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetShiftFraction, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetIntervalDecimal(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _intervals: *const fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::SetIntervalDecimal, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetIntervalFraction(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _counters: *const fmi3UInt64,
+    _resolutions: *const fmi3UInt64,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::SetIntervalFraction, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetShiftDecimal(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _shifts: *const fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::SetShiftDecimal, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: this FMU has no clocks.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetShiftFraction(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _counters: *const fmi3UInt64,
+    _resolutions: *const fmi3UInt64,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::SetShiftFraction, |i| i.not_provided("this FMU has no clocks")) }
+}
+
+/// Not provided: this FMU has no discrete states and no Event Mode.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(
+    instance: fmi3Instance,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::EvaluateDiscreteStates, |i| i.not_provided("this FMU has no discrete states and no Event Mode")) }
+}
+
+/// Not provided: this FMU has no discrete states and no Event Mode.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
+    instance: fmi3Instance,
+    _discreteStatesNeedUpdate: *mut fmi3Boolean,
+    _terminateSimulation: *mut fmi3Boolean,
+    _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+    _valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+    _nextEventTimeDefined: *mut fmi3Boolean,
+    _nextEventTime: *mut fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::UpdateDiscreteStates, |i| i.not_provided("this FMU has no discrete states and no Event Mode")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(
+    instance: fmi3Instance,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::EnterContinuousTimeMode, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
+    instance: fmi3Instance,
+    _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+    _enterEventMode: *mut fmi3Boolean,
+    _terminateSimulation: *mut fmi3Boolean,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::CompletedIntegratorStep, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetTime(
+    instance: fmi3Instance,
+    _time: fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::SetTime, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3SetContinuousStates(
+    instance: fmi3Instance,
+    _continuousStates: *const fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::SetContinuousStates, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
+    instance: fmi3Instance,
+    _derivatives: *mut fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetContinuousStateDerivatives, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetEventIndicators(
+    instance: fmi3Instance,
+    _eventIndicators: *mut fmi3Float64,
+    _nEventIndicators: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetEventIndicators, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetContinuousStates(
+    instance: fmi3Instance,
+    _continuousStates: *mut fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetContinuousStates, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
+    instance: fmi3Instance,
+    _nominals: *mut fmi3Float64,
+    _nContinuousStates: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetNominalsOfContinuousStates, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
+    instance: fmi3Instance,
+    _nEventIndicators: *mut usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetNumberOfEventIndicators, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
+    instance: fmi3Instance,
+    _nContinuousStates: *mut usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetNumberOfContinuousStates, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+}
+
+/// Not provided: this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3EnterStepMode(
+    instance: fmi3Instance,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::EnterStepMode, |i| i.not_provided("this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already")) }
+}
+
+/// Not provided: the modelDescription declares maxOutputDerivativeOrder = 0.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetOutputDerivatives(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _orders: *const fmi3Int32,
+    _values: *mut fmi3Float64,
+    _nValues: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::GetOutputDerivatives, |i| i.not_provided("the modelDescription declares maxOutputDerivativeOrder = 0")) }
+}
+
+/// Not provided: Scheduled Execution is not supported: this FMU is Co-Simulation only.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3ActivateModelPartition(
+    instance: fmi3Instance,
+    _clockReference: fmi3ValueReference,
+    _activationTime: fmi3Float64,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe { guarded(instance, Call::ActivateModelPartition, |i| i.not_provided("Scheduled Execution is not supported: this FMU is Co-Simulation only")) }
+}
+
+// ---- every export against its type of fmi3FunctionTypes.h ------------------------------------
+
+const _: fmi3GetVersionTYPE = fmi3GetVersion;
+const _: fmi3SetDebugLoggingTYPE = fmi3SetDebugLogging;
+const _: fmi3InstantiateModelExchangeTYPE = fmi3InstantiateModelExchange;
+const _: fmi3InstantiateCoSimulationTYPE = fmi3InstantiateCoSimulation;
+const _: fmi3InstantiateScheduledExecutionTYPE = fmi3InstantiateScheduledExecution;
+const _: fmi3FreeInstanceTYPE = fmi3FreeInstance;
+const _: fmi3EnterInitializationModeTYPE = fmi3EnterInitializationMode;
+const _: fmi3ExitInitializationModeTYPE = fmi3ExitInitializationMode;
+const _: fmi3EnterEventModeTYPE = fmi3EnterEventMode;
+const _: fmi3TerminateTYPE = fmi3Terminate;
+const _: fmi3ResetTYPE = fmi3Reset;
+const _: fmi3GetFloat32TYPE = fmi3GetFloat32;
+const _: fmi3GetFloat64TYPE = fmi3GetFloat64;
+const _: fmi3GetInt8TYPE = fmi3GetInt8;
+const _: fmi3GetUInt8TYPE = fmi3GetUInt8;
+const _: fmi3GetInt16TYPE = fmi3GetInt16;
+const _: fmi3GetUInt16TYPE = fmi3GetUInt16;
+const _: fmi3GetInt32TYPE = fmi3GetInt32;
+const _: fmi3GetUInt32TYPE = fmi3GetUInt32;
+const _: fmi3GetInt64TYPE = fmi3GetInt64;
+const _: fmi3GetUInt64TYPE = fmi3GetUInt64;
+const _: fmi3GetBooleanTYPE = fmi3GetBoolean;
+const _: fmi3GetStringTYPE = fmi3GetString;
+const _: fmi3GetBinaryTYPE = fmi3GetBinary;
+const _: fmi3GetClockTYPE = fmi3GetClock;
+const _: fmi3SetFloat32TYPE = fmi3SetFloat32;
+const _: fmi3SetFloat64TYPE = fmi3SetFloat64;
+const _: fmi3SetInt8TYPE = fmi3SetInt8;
+const _: fmi3SetUInt8TYPE = fmi3SetUInt8;
+const _: fmi3SetInt16TYPE = fmi3SetInt16;
+const _: fmi3SetUInt16TYPE = fmi3SetUInt16;
+const _: fmi3SetInt32TYPE = fmi3SetInt32;
+const _: fmi3SetUInt32TYPE = fmi3SetUInt32;
+const _: fmi3SetInt64TYPE = fmi3SetInt64;
+const _: fmi3SetUInt64TYPE = fmi3SetUInt64;
+const _: fmi3SetBooleanTYPE = fmi3SetBoolean;
+const _: fmi3SetStringTYPE = fmi3SetString;
+const _: fmi3SetBinaryTYPE = fmi3SetBinary;
+const _: fmi3SetClockTYPE = fmi3SetClock;
+const _: fmi3GetNumberOfVariableDependenciesTYPE = fmi3GetNumberOfVariableDependencies;
+const _: fmi3GetVariableDependenciesTYPE = fmi3GetVariableDependencies;
+const _: fmi3GetFMUStateTYPE = fmi3GetFMUState;
+const _: fmi3SetFMUStateTYPE = fmi3SetFMUState;
+const _: fmi3FreeFMUStateTYPE = fmi3FreeFMUState;
+const _: fmi3SerializedFMUStateSizeTYPE = fmi3SerializedFMUStateSize;
+const _: fmi3SerializeFMUStateTYPE = fmi3SerializeFMUState;
+const _: fmi3DeserializeFMUStateTYPE = fmi3DeserializeFMUState;
+const _: fmi3GetDirectionalDerivativeTYPE = fmi3GetDirectionalDerivative;
+const _: fmi3GetAdjointDerivativeTYPE = fmi3GetAdjointDerivative;
+const _: fmi3EnterConfigurationModeTYPE = fmi3EnterConfigurationMode;
+const _: fmi3ExitConfigurationModeTYPE = fmi3ExitConfigurationMode;
+const _: fmi3GetIntervalDecimalTYPE = fmi3GetIntervalDecimal;
+const _: fmi3GetIntervalFractionTYPE = fmi3GetIntervalFraction;
+const _: fmi3GetShiftDecimalTYPE = fmi3GetShiftDecimal;
+const _: fmi3GetShiftFractionTYPE = fmi3GetShiftFraction;
+const _: fmi3SetIntervalDecimalTYPE = fmi3SetIntervalDecimal;
+const _: fmi3SetIntervalFractionTYPE = fmi3SetIntervalFraction;
+const _: fmi3SetShiftDecimalTYPE = fmi3SetShiftDecimal;
+const _: fmi3SetShiftFractionTYPE = fmi3SetShiftFraction;
+const _: fmi3EvaluateDiscreteStatesTYPE = fmi3EvaluateDiscreteStates;
+const _: fmi3UpdateDiscreteStatesTYPE = fmi3UpdateDiscreteStates;
+const _: fmi3EnterContinuousTimeModeTYPE = fmi3EnterContinuousTimeMode;
+const _: fmi3CompletedIntegratorStepTYPE = fmi3CompletedIntegratorStep;
+const _: fmi3SetTimeTYPE = fmi3SetTime;
+const _: fmi3SetContinuousStatesTYPE = fmi3SetContinuousStates;
+const _: fmi3GetContinuousStateDerivativesTYPE = fmi3GetContinuousStateDerivatives;
+const _: fmi3GetEventIndicatorsTYPE = fmi3GetEventIndicators;
+const _: fmi3GetContinuousStatesTYPE = fmi3GetContinuousStates;
+const _: fmi3GetNominalsOfContinuousStatesTYPE = fmi3GetNominalsOfContinuousStates;
+const _: fmi3GetNumberOfEventIndicatorsTYPE = fmi3GetNumberOfEventIndicators;
+const _: fmi3GetNumberOfContinuousStatesTYPE = fmi3GetNumberOfContinuousStates;
+const _: fmi3EnterStepModeTYPE = fmi3EnterStepMode;
+const _: fmi3GetOutputDerivativesTYPE = fmi3GetOutputDerivatives;
+const _: fmi3DoStepTYPE = fmi3DoStep;
+const _: fmi3ActivateModelPartitionTYPE = fmi3ActivateModelPartition;

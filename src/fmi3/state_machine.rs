@@ -1,0 +1,318 @@
+//! The FMI 3.0 Co-Simulation call-order state machine (FMI 3.0 §2.3 and §4.2) as data: one
+//! const table of allowed states per function, and one check, as in `fmi2/state_machine.rs`.
+//!
+//! The states are the ones this FMU can be in: it has no Event Mode (`eventModeUsed` is
+//! refused at instantiation), no Configuration Mode and no clocks, so Co-Simulation is
+//! Instantiated → Initialization Mode → Step Mode → Terminated. `stepDiscarded` is Step Mode
+//! after an fmi3DoStep that returned fmi3Discard: the step is not repeated from a state the
+//! solver gave up in (fmi3DoStep refused, everything else as in Step Mode).
+//!
+//! The standard's rule for errors (§2.3, super state FMU State Settable): **any fmi3Error
+//! puts the instance into `terminated`**, where values may still be read (for debugging),
+//! the FMU state saved or restored, and fmi3Reset brings it back to `instantiated`. The
+//! boundary applies that rule after every call (`boundary.rs`); a caught panic is
+//! fmi3Fatal and leaves the instance `fatal`, usable only by fmi3FreeInstance.
+//!
+//! Deviations towards importers as they are (the same as in FMI 2.0, docs/importers.md):
+//! `fmi3Get*` is also accepted in `instantiated` (start values, parameters and the initial
+//! outputs computed from them), and `fmi3Set*` of inputs in `instantiated`, which the
+//! standard allows anyway. Which *variable* may be set in which state is decided per
+//! variable in `dispatch.rs`.
+//!
+//! Functions the FMU does not provide (Model Exchange, Scheduled Execution, clocks,
+//! configuration mode, event mode, derivatives, dependencies) are allowed in every live
+//! state here so that their body can say *why* they do not apply, instead of a bare
+//! "illegal call sequence"; they return fmi3Error, so the error rule applies to them too.
+
+/// A state of the Co-Simulation state machine (those this FMU can reach).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum MachineState {
+    Start = 0,
+    Instantiated = 1,
+    InitializationMode = 2,
+    StepMode = 3,
+    StepDiscarded = 4,
+    Terminated = 5,
+    Fatal = 6,
+}
+
+impl MachineState {
+    pub const ALL: [MachineState; 7] = [
+        MachineState::Start,
+        MachineState::Instantiated,
+        MachineState::InitializationMode,
+        MachineState::StepMode,
+        MachineState::StepDiscarded,
+        MachineState::Terminated,
+        MachineState::Fatal,
+    ];
+
+    const fn bit(self) -> u16 {
+        1 << self as u8
+    }
+
+    /// The standard's name of the state, as used in log messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            MachineState::Start => "start",
+            MachineState::Instantiated => "Instantiated",
+            MachineState::InitializationMode => "Initialization Mode",
+            MachineState::StepMode => "Step Mode",
+            MachineState::StepDiscarded => "Step Mode after a discarded step",
+            MachineState::Terminated => "Terminated",
+            MachineState::Fatal => "fatal",
+        }
+    }
+
+    /// For FMU-state serialization.
+    pub fn to_byte(self) -> u8 {
+        self as u8
+    }
+
+    pub fn from_byte(b: u8) -> Option<MachineState> {
+        MachineState::ALL.get(b as usize).copied()
+    }
+}
+
+/// Every function of fmi3Functions.h, in the header's order (`FMI3_FUNCTION_NAMES`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u8)]
+pub enum Call {
+    GetVersion,
+    SetDebugLogging,
+    InstantiateModelExchange,
+    InstantiateCoSimulation,
+    InstantiateScheduledExecution,
+    FreeInstance,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    EnterEventMode,
+    Terminate,
+    Reset,
+    GetFloat32,
+    GetFloat64,
+    GetInt8,
+    GetUInt8,
+    GetInt16,
+    GetUInt16,
+    GetInt32,
+    GetUInt32,
+    GetInt64,
+    GetUInt64,
+    GetBoolean,
+    GetString,
+    GetBinary,
+    GetClock,
+    SetFloat32,
+    SetFloat64,
+    SetInt8,
+    SetUInt8,
+    SetInt16,
+    SetUInt16,
+    SetInt32,
+    SetUInt32,
+    SetInt64,
+    SetUInt64,
+    SetBoolean,
+    SetString,
+    SetBinary,
+    SetClock,
+    GetNumberOfVariableDependencies,
+    GetVariableDependencies,
+    GetFMUState,
+    SetFMUState,
+    FreeFMUState,
+    SerializedFMUStateSize,
+    SerializeFMUState,
+    DeserializeFMUState,
+    GetDirectionalDerivative,
+    GetAdjointDerivative,
+    EnterConfigurationMode,
+    ExitConfigurationMode,
+    GetIntervalDecimal,
+    GetIntervalFraction,
+    GetShiftDecimal,
+    GetShiftFraction,
+    SetIntervalDecimal,
+    SetIntervalFraction,
+    SetShiftDecimal,
+    SetShiftFraction,
+    EvaluateDiscreteStates,
+    UpdateDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetContinuousStateDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
+    GetNumberOfEventIndicators,
+    GetNumberOfContinuousStates,
+    EnterStepMode,
+    GetOutputDerivatives,
+    DoStep,
+    ActivateModelPartition,
+}
+
+use MachineState as S;
+
+const fn mask(states: &[MachineState]) -> u16 {
+    let mut m = 0;
+    let mut k = 0;
+    while k < states.len() {
+        m |= states[k].bit();
+        k += 1;
+    }
+    m
+}
+
+/// Every state in which an instance exists and is not broken.
+const ALIVE: u16 = mask(&[
+    S::Instantiated,
+    S::InitializationMode,
+    S::StepMode,
+    S::StepDiscarded,
+    S::Terminated,
+]);
+const GET: u16 = ALIVE;
+const SET: u16 = mask(&[S::Instantiated, S::InitializationMode, S::StepMode]);
+
+/// The allowed states of each [`Call`], indexed by `Call as usize`.
+const ALLOWED: [u16; 75] = [
+    /* GetVersion */ u16::MAX,
+    /* SetDebugLogging */ ALIVE,
+    /* InstantiateModelExchange */ mask(&[S::Start]),
+    /* InstantiateCoSimulation */ mask(&[S::Start]),
+    /* InstantiateScheduledExecution */ mask(&[S::Start]),
+    /* FreeInstance */ u16::MAX,
+    /* EnterInitializationMode */ mask(&[S::Instantiated]),
+    /* ExitInitializationMode */ mask(&[S::InitializationMode]),
+    /* EnterEventMode */ ALIVE,
+    /* Terminate */ mask(&[S::StepMode, S::StepDiscarded]),
+    /* Reset */ ALIVE,
+    /* GetFloat32 */ GET,
+    /* GetFloat64 */ GET,
+    /* GetInt8 */ GET,
+    /* GetUInt8 */ GET,
+    /* GetInt16 */ GET,
+    /* GetUInt16 */ GET,
+    /* GetInt32 */ GET,
+    /* GetUInt32 */ GET,
+    /* GetInt64 */ GET,
+    /* GetUInt64 */ GET,
+    /* GetBoolean */ GET,
+    /* GetString */ GET,
+    /* GetBinary */ GET,
+    /* GetClock */ ALIVE,
+    /* SetFloat32 */ SET,
+    /* SetFloat64 */ SET,
+    /* SetInt8 */ SET,
+    /* SetUInt8 */ SET,
+    /* SetInt16 */ SET,
+    /* SetUInt16 */ SET,
+    /* SetInt32 */ SET,
+    /* SetUInt32 */ SET,
+    /* SetInt64 */ SET,
+    /* SetUInt64 */ SET,
+    /* SetBoolean */ SET,
+    /* SetString */ SET,
+    /* SetBinary */ SET,
+    /* SetClock */ ALIVE,
+    /* GetNumberOfVariableDependencies */ ALIVE,
+    /* GetVariableDependencies */ ALIVE,
+    /* GetFMUState */ ALIVE,
+    /* SetFMUState */ ALIVE,
+    /* FreeFMUState */ ALIVE,
+    /* SerializedFMUStateSize */ ALIVE,
+    /* SerializeFMUState */ ALIVE,
+    /* DeserializeFMUState */ ALIVE,
+    /* GetDirectionalDerivative */ ALIVE,
+    /* GetAdjointDerivative */ ALIVE,
+    /* EnterConfigurationMode */ ALIVE,
+    /* ExitConfigurationMode */ ALIVE,
+    /* GetIntervalDecimal */ ALIVE,
+    /* GetIntervalFraction */ ALIVE,
+    /* GetShiftDecimal */ ALIVE,
+    /* GetShiftFraction */ ALIVE,
+    /* SetIntervalDecimal */ ALIVE,
+    /* SetIntervalFraction */ ALIVE,
+    /* SetShiftDecimal */ ALIVE,
+    /* SetShiftFraction */ ALIVE,
+    /* EvaluateDiscreteStates */ ALIVE,
+    /* UpdateDiscreteStates */ ALIVE,
+    /* EnterContinuousTimeMode */ ALIVE,
+    /* CompletedIntegratorStep */ ALIVE,
+    /* SetTime */ ALIVE,
+    /* SetContinuousStates */ ALIVE,
+    /* GetContinuousStateDerivatives */ ALIVE,
+    /* GetEventIndicators */ ALIVE,
+    /* GetContinuousStates */ ALIVE,
+    /* GetNominalsOfContinuousStates */ ALIVE,
+    /* GetNumberOfEventIndicators */ ALIVE,
+    /* GetNumberOfContinuousStates */ ALIVE,
+    /* EnterStepMode */ ALIVE,
+    /* GetOutputDerivatives */ ALIVE,
+    /* DoStep */ mask(&[S::StepMode]),
+    /* ActivateModelPartition */ ALIVE,
+];
+
+impl Call {
+    /// The C name of the function.
+    pub fn name(self) -> &'static str {
+        super::types::FMI3_FUNCTION_NAMES[self as usize]
+    }
+
+    pub fn allowed_in(self, state: MachineState) -> bool {
+        ALLOWED[self as usize] & state.bit() != 0
+    }
+}
+
+/// The one check: `Err` holds the log text of an illegal call.
+pub fn check(call: Call, state: MachineState) -> Result<(), String> {
+    if call.allowed_in(state) {
+        Ok(())
+    } else {
+        Err(format!(
+            "{}: illegal call sequence (state {})",
+            call.name(),
+            state.name()
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_follow_the_header_order() {
+        assert_eq!(Call::GetVersion.name(), "fmi3GetVersion");
+        assert_eq!(Call::InstantiateCoSimulation.name(), "fmi3InstantiateCoSimulation");
+        assert_eq!(Call::GetFloat64.name(), "fmi3GetFloat64");
+        assert_eq!(Call::DeserializeFMUState.name(), "fmi3DeserializeFMUState");
+        assert_eq!(Call::DoStep.name(), "fmi3DoStep");
+        assert_eq!(Call::ActivateModelPartition.name(), "fmi3ActivateModelPartition");
+    }
+
+    #[test]
+    fn key_rows_of_the_table() {
+        for s in MachineState::ALL {
+            assert_eq!(check(Call::DoStep, s).is_ok(), s == S::StepMode, "{s:?}");
+            assert_eq!(MachineState::from_byte(s.to_byte()), Some(s));
+            assert!(check(Call::GetVersion, s).is_ok());
+        }
+        assert_eq!(
+            check(Call::DoStep, S::Terminated).unwrap_err(),
+            "fmi3DoStep: illegal call sequence (state Terminated)"
+        );
+        assert!(check(Call::Reset, S::Terminated).is_ok());
+        assert!(check(Call::Reset, S::Fatal).is_err());
+        assert!(check(Call::SetFloat64, S::Terminated).is_err());
+        assert!(check(Call::GetFloat64, S::Terminated).is_ok());
+        assert!(check(Call::Terminate, S::StepDiscarded).is_ok());
+        assert!(check(Call::Terminate, S::Instantiated).is_err());
+        assert_eq!(MachineState::from_byte(7), None);
+    }
+}
