@@ -79,6 +79,60 @@ pub fn platform_rows(platforms: &[Platform]) -> Vec<(String, String)> {
         .collect()
 }
 
+/// (folder, what runs it) of each platform of the FMI 3.0 FMU: one row per folder (the
+/// darwin64 build is two, one per slice).
+pub fn platform_rows_fmi3(platforms: &[Platform]) -> Vec<(String, String)> {
+    let mut rows = Vec::new();
+    for &p in platforms {
+        for folder in p.fmi3_folders() {
+            let what = match *folder {
+                "x86_64-linux" => "Linux x86-64 (glibc)".to_string(),
+                "aarch64-linux" => "Linux AArch64 (glibc)".to_string(),
+                "x86_64-windows" => "Windows x86-64 (Windows 10 or later)".to_string(),
+                "x86_64-darwin" => format!("macOS Intel x86-64 ({MACOS_MIN_X86_64} or later)"),
+                _ => format!("macOS Apple Silicon arm64 ({MACOS_MIN_ARM64} or later)"),
+            };
+            rows.push((format!("binaries/{folder}/{}", p.library_name()), what));
+        }
+    }
+    rows
+}
+
+/// The page of the FMI 3.0 FMU: [`index_html`] with the FMI 3.0 facts where they differ
+/// (instantiation token, inputs held over each step: no input derivatives in FMI 3.0).
+pub fn index_html_fmi3(
+    e: &DefaultExperiment,
+    token: &str,
+    version: &str,
+    platforms: &[(String, String)],
+) -> String {
+    let mut html = index_html(e, token, version, platforms);
+    // FMI 3.0 has no input derivatives: the FMI 2.0 page's advice on ramps does not apply.
+    if let Some(start) = html.find("<p>For ramps, give each breakpoint") {
+        if let Some(len) = html[start..].find("</p>\n") {
+            html.replace_range(start..start + len + 5, "");
+        }
+    }
+    html.replace("TrilayerActuator.fmu", "TrilayerActuator-fmi3.fmu")
+        .replacen(
+            "FMI 2.0 Co-Simulation FMU, version",
+            "FMI 3.0 Co-Simulation FMU, version",
+            1,
+        )
+        .replacen("GUID <code>", "instantiationToken <code>", 1)
+        .replacen(
+            "the FMU can interpolate inputs, save and restore",
+            "inputs are held over each step (FMI 3.0 has no input derivatives); the FMU can save and restore",
+            1,
+        )
+        .replacen(
+            "Inputs are held over a \
+communication step, or ramped when the importer sets input derivatives of order 1.",
+            "Inputs are held over a communication step. The FMU also has the independent variable <code>time</code>.",
+            1,
+        )
+}
+
 /// The whole page; `platforms` from [`platform_rows`].
 pub fn index_html(
     e: &DefaultExperiment,

@@ -2,7 +2,8 @@
 //!
 //! `cargo fmu <command>` (alias in `.cargo/config.toml`) runs `src/main.rs`, which hands
 //! off to the modules here:
-//! - [`model_description`]: modelDescription.xml from `trilayer_fmu::variables` (codegen);
+//! - [`model_description`], [`model_description_fmi3`]: the FMI 2.0 and FMI 3.0
+//!   modelDescription.xml from `trilayer_fmu::variables` (codegen);
 //! - [`readme`]: the README's generated variable table;
 //! - [`experiment`]: the default experiment and its reference result, computed by the
 //!   safe simulation core (no Python);
@@ -19,6 +20,7 @@ pub mod docs;
 pub mod experiment;
 pub mod log_categories;
 pub mod model_description;
+pub mod model_description_fmi3;
 pub mod platforms;
 pub mod process;
 pub mod readme;

@@ -48,7 +48,7 @@ pub fn fmt_real(x: f64) -> String {
     }
 }
 
-fn causality_str(c: Causality) -> &'static str {
+pub fn causality_str(c: Causality) -> &'static str {
     match c {
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculatedParameter",
@@ -57,14 +57,14 @@ fn causality_str(c: Causality) -> &'static str {
     }
 }
 
-fn variability_str(v: Variability) -> &'static str {
+pub fn variability_str(v: Variability) -> &'static str {
     match v {
         Variability::Fixed => "fixed",
         Variability::Continuous => "continuous",
     }
 }
 
-fn initial_str(i: Initial) -> &'static str {
+pub fn initial_str(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Calculated => "calculated",
@@ -76,16 +76,16 @@ fn index_of(v: &Variable) -> usize {
     v.vr as usize + 1
 }
 
-type Attrs = Vec<(&'static str, String)>;
+pub type Attrs = Vec<(&'static str, String)>;
 
-fn empty(w: &mut Writer<Vec<u8>>, name: &str, attrs: &Attrs) -> std::io::Result<()> {
+pub fn empty(w: &mut Writer<Vec<u8>>, name: &str, attrs: &Attrs) -> std::io::Result<()> {
     w.create_element(name)
         .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
         .write_empty()?;
     Ok(())
 }
 
-fn comment(w: &mut Writer<Vec<u8>>, text: &str) -> std::io::Result<()> {
+pub fn comment(w: &mut Writer<Vec<u8>>, text: &str) -> std::io::Result<()> {
     w.write_event(Event::Comment(BytesText::from_escaped(text)))
 }
 
@@ -122,7 +122,7 @@ fn type_element(v: &Variable) -> (&'static str, Attrs) {
 }
 
 /// min/max are f64 in the table; an Integer's must be written as xs:int.
-fn number_for(ty: VarType, x: f64) -> String {
+pub fn number_for(ty: VarType, x: f64) -> String {
     match ty {
         VarType::Integer => format!("{}", x as i64),
         _ => fmt_real(x),
@@ -215,7 +215,7 @@ fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io:
     Ok(())
 }
 
-fn write_units(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+pub fn write_units(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     const BASE: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
     w.create_element("UnitDefinitions")
         .write_inner_content(|w| {

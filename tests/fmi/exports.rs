@@ -1,5 +1,5 @@
-//! The built cdylib exports exactly the 34 functions of FMI 2.0 common + Co-Simulation,
-//! and each resolves with dlsym (what FMPy's `_loadFunctions` and the FMI Library do).
+//! The built cdylib exports exactly the 34 functions of FMI 2.0 common + Co-Simulation and
+//! the 75 of FMI 3.0, and each resolves with dlsym (what FMPy and the FMI Library do).
 //! `cargo test` links the tests against the rlib only, so the test first runs
 //! `cargo build --lib` (same profile, same target directory) to get the cdylib.
 //!
@@ -16,6 +16,7 @@ use std::ffi::CString;
 use std::path::PathBuf;
 
 use trilayer_fmu::fmi2::types::FMI2_CS_FUNCTION_NAMES;
+use trilayer_fmu::fmi3::types::FMI3_FUNCTION_NAMES;
 
 #[cfg(unix)]
 fn cdylib() -> PathBuf {
@@ -49,7 +50,7 @@ fn cdylib() -> PathBuf {
 
 #[cfg(unix)]
 #[test]
-fn cdylib_exports_exactly_the_34_fmi2_functions() {
+fn cdylib_exports_exactly_the_34_fmi2_and_75_fmi3_functions() {
     let out = std::process::Command::new("nm")
         .args(["-D", "--defined-only", "--format=posix"])
         .arg(cdylib())
@@ -71,8 +72,11 @@ fn cdylib_exports_exactly_the_34_fmi2_functions() {
             (kind == "T").then_some(name)
         })
         .collect();
-    let expected: BTreeSet<&str> = FMI2_CS_FUNCTION_NAMES.into_iter().collect();
-    assert_eq!(expected.len(), 34);
+    let expected: BTreeSet<&str> = FMI2_CS_FUNCTION_NAMES
+        .into_iter()
+        .chain(FMI3_FUNCTION_NAMES)
+        .collect();
+    assert_eq!(expected.len(), 34 + 75);
     assert_eq!(exported, expected, "exported functions");
 }
 
@@ -83,7 +87,7 @@ fn every_function_resolves_with_dlsym() {
     // SAFETY: dlopen of our own library; its initializers do nothing but Rust std setup.
     let handle = unsafe { libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
     assert!(!handle.is_null(), "dlopen failed");
-    for name in FMI2_CS_FUNCTION_NAMES {
+    for name in FMI2_CS_FUNCTION_NAMES.into_iter().chain(FMI3_FUNCTION_NAMES) {
         let c = CString::new(name).expect("name");
         // SAFETY: `handle` is a live dlopen handle; `c` is NUL-terminated.
         let sym = unsafe { libc::dlsym(handle, c.as_ptr()) };

@@ -5,7 +5,7 @@ pub mod test;
 
 use crate::platforms::Platform;
 use crate::process::{banner, cargo, run};
-use crate::{model_description, read_text, readme, repo_root, venv, write_file, Error, Result};
+use crate::{model_description, model_description_fmi3, read_text, readme, repo_root, venv, write_file, Error, Result};
 
 /// A short diff-ish description of how `old` differs from `new`: the first differing lines.
 pub fn first_difference(old: &str, new: &str) -> String {
@@ -47,6 +47,7 @@ pub fn generated_files() -> Result<Vec<(&'static str, String)>> {
     })?;
     Ok(vec![
         (model_description::PATH, model_description::generate()),
+        (model_description_fmi3::PATH, model_description_fmi3::generate()),
         (readme::PATH, readme_new),
     ])
 }

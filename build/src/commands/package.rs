@@ -1,6 +1,8 @@
-//! `cargo fmu package [--platforms linux64,win64,darwin64]`: build the release cdylib of
-//! every platform (build/src/platforms/), check each binary, write
-//! target/fmu/TrilayerActuator.fmu, then validate it with FMPy (zero problems, or it fails).
+//! `cargo fmu package [--platforms linux64,win64,darwin64,aarch64-linux]`: build the
+//! release cdylib of every platform (build/src/platforms/) once, check each binary, write
+//! target/fmu/TrilayerActuator.fmu (FMI 2.0) and target/fmu/TrilayerActuator-fmi3.fmu
+//! (FMI 3.0, the same libraries in the FMI 3.0 folders), then validate both with FMPy (zero
+//! problems, or it fails).
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -11,7 +13,7 @@ use crate::archive::{self, Entry};
 use crate::experiment::{self, DEFAULT_EXPERIMENT, REFERENCE_ENTRY};
 use crate::platforms::{build, inspect, Platform};
 use crate::process::{banner, run, target_dir};
-use crate::{docs, fmu_version, model_description, repo_root, venv, write_file};
+use crate::{docs, fmu_version, model_description, model_description_fmi3, repo_root, venv, write_file};
 use crate::{Error, Result, MODEL_IDENTIFIER};
 
 /// Where the FMU is written.
@@ -21,6 +23,13 @@ pub fn fmu_path() -> PathBuf {
         .join(format!("{MODEL_IDENTIFIER}.fmu"))
 }
 
+/// Where the FMI 3.0 FMU is written.
+pub fn fmu3_path() -> PathBuf {
+    target_dir()
+        .join("fmu")
+        .join(format!("{MODEL_IDENTIFIER}-fmi3.fmu"))
+}
+
 fn read_bytes(path: &std::path::Path) -> Result<Vec<u8>> {
     std::fs::read(path).map_err(|source| Error::Io {
         path: path.to_path_buf(),
@@ -28,10 +37,16 @@ fn read_bytes(path: &std::path::Path) -> Result<Vec<u8>> {
     })
 }
 
-/// Build and check the libraries of `platforms`: the binaries/ entries of the FMU and
+/// The binaries/ entries of both FMUs.
+struct Libraries {
+    fmi2: Vec<Entry>,
+    fmi3: Vec<Entry>,
+}
+
+/// Build and check the libraries of `platforms`: the binaries/ entries of the FMUs and
 /// one line per platform for the summary. A platform whose toolchain is missing is an
 /// error naming what to install (never a silently thinner FMU).
-fn libraries(platforms: &[Platform]) -> Result<(Vec<Entry>, Vec<String>)> {
+fn libraries(platforms: &[Platform]) -> Result<(Libraries, Vec<String>)> {
     let mut toolchains = Vec::new();
     let mut missing = Vec::new();
     for &p in platforms {
@@ -43,7 +58,10 @@ fn libraries(platforms: &[Platform]) -> Result<(Vec<Entry>, Vec<String>)> {
     if !missing.is_empty() {
         return Err(Error::Check(missing.join("\n")));
     }
-    let mut entries = Vec::new();
+    let mut entries = Libraries {
+        fmi2: Vec::new(),
+        fmi3: Vec::new(),
+    };
     let mut summary = Vec::new();
     for (p, t) in toolchains {
         banner(&format!(
@@ -54,22 +72,28 @@ fn libraries(platforms: &[Platform]) -> Result<(Vec<Entry>, Vec<String>)> {
         for f in &facts {
             eprintln!("    {p}: {f}");
         }
-        let folder = p.fmi2_folder().ok_or_else(|| {
-            Error::Check(format!("{p} has no folder in an FMI 2.0 FMU (FMI 3 only)"))
-        })?;
         summary.push(format!("{p}: {} in {:.1} s", facts[0], built.seconds));
-        entries.push(Entry {
-            name: format!("binaries/{folder}/{}", p.library_name()),
-            data: read_bytes(&built.library)?,
-            executable: true,
-        });
+        if let Some(folder) = p.fmi2_folder() {
+            entries.fmi2.push(Entry {
+                name: format!("binaries/{folder}/{}", p.library_name()),
+                data: read_bytes(&built.library)?,
+                executable: true,
+            });
+        }
+        for (folder, slice) in p.fmi3_folders().iter().zip(&built.slices) {
+            entries.fmi3.push(Entry {
+                name: format!("binaries/{folder}/{}", p.library_name()),
+                data: read_bytes(slice)?,
+                executable: true,
+            });
+        }
     }
     Ok((entries, summary))
 }
 
-/// `cargo fmu package`: every platform of the FMU.
+/// `cargo fmu package`: every platform of both FMUs.
 pub fn package() -> Result<PathBuf> {
-    package_platforms(&Platform::FMU)
+    package_platforms(&Platform::ALL)
 }
 
 /// Package `platforms` and validate; returns the path of the .fmu.
@@ -80,13 +104,16 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
 
     banner("modelDescription.xml from src/variables.rs");
     let md = model_description::generate();
-    let committed = root.join(model_description::PATH);
-    if std::fs::read_to_string(&committed).ok().as_deref() != Some(md.as_str()) {
-        write_file(&committed, &md)?;
-        eprintln!(
-            "    {} was stale: rewritten (commit it)",
-            model_description::PATH
-        );
+    let md3 = model_description_fmi3::generate();
+    for (path, text) in [
+        (model_description::PATH, &md),
+        (model_description_fmi3::PATH, &md3),
+    ] {
+        let committed = root.join(path);
+        if std::fs::read_to_string(&committed).ok().as_deref() != Some(text.as_str()) {
+            write_file(&committed, text)?;
+            eprintln!("    {path} was stale: rewritten (commit it)");
+        }
     }
 
     banner("reference result of the default experiment (safe core, no FMI)");
@@ -118,6 +145,12 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
     let plot = read_bytes(&staging.join("default_experiment.png"))?;
     let icon = read_bytes(&staging.join("model.png"))?;
     let folders: Vec<Platform> = platforms.to_vec();
+    let html3 = docs::index_html_fmi3(
+        &DEFAULT_EXPERIMENT,
+        &trilayer_fmu::fmi3::instance::instantiation_token(),
+        fmu_version(),
+        &docs::platform_rows_fmi3(&folders),
+    );
     let html = docs::index_html(
         &DEFAULT_EXPERIMENT,
         &variables::guid(),
@@ -125,39 +158,69 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
         &docs::platform_rows(&folders),
     );
 
-    let mut entries = vec![
-        Entry {
-            name: "modelDescription.xml".into(),
-            data: md.into_bytes(),
-            executable: false,
-        },
-        Entry {
-            name: "model.png".into(),
-            data: icon,
-            executable: false,
-        },
-        Entry {
-            name: "documentation/index.html".into(),
-            data: html.into_bytes(),
-            executable: false,
-        },
-        Entry {
-            name: docs::PLOT_ENTRY.into(),
-            data: plot,
-            executable: false,
-        },
-        Entry {
-            name: REFERENCE_ENTRY.into(),
-            data: csv.into_bytes(),
-            executable: false,
-        },
-    ];
-    entries.extend(libraries);
+    // The files both FMUs have; FMI 3.0 keeps the icon at the root too (its own
+    // terminalsAndIcons/icon.png is optional) and the same documentation folder.
+    let common = |md: String, html: String| {
+        vec![
+            Entry {
+                name: "modelDescription.xml".into(),
+                data: md.into_bytes(),
+                executable: false,
+            },
+            Entry {
+                name: "model.png".into(),
+                data: icon.clone(),
+                executable: false,
+            },
+            Entry {
+                name: "documentation/index.html".into(),
+                data: html.into_bytes(),
+                executable: false,
+            },
+            Entry {
+                name: docs::PLOT_ENTRY.into(),
+                data: plot.clone(),
+                executable: false,
+            },
+            Entry {
+                name: REFERENCE_ENTRY.into(),
+                data: csv.clone().into_bytes(),
+                executable: false,
+            },
+        ]
+    };
+    let mut entries = common(md, html);
+    entries.extend(libraries.fmi2);
     let fmu = fmu_path();
     archive::write_fmu(&fmu, &entries)?;
+    let mut entries3 = common(md3, html3);
+    entries3.extend(libraries.fmi3);
+    let fmu3 = fmu3_path();
+    archive::write_fmu(&fmu3, &entries3)?;
+    check_and_validate(&root, &python, &fmu)?;
+    check_and_validate(&root, &python, &fmu3)?;
 
-    banner("checking the zip layout and validating with FMPy (fmpy.validate_fmu)");
-    let bytes = read_bytes(&fmu)?;
+    let size = read_bytes(&fmu)?.len() as f64 / 1e6;
+    let size3 = read_bytes(&fmu3)?.len() as f64 / 1e6;
+    for line in &summary {
+        eprintln!("    {line}");
+    }
+    eprintln!(
+        "\npackaged {} ({size:.2} MB) and {} ({size3:.2} MB) in {:.1} s",
+        fmu.display(),
+        fmu3.display(),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(fmu)
+}
+
+/// The zip layout rules and FMPy's validate_fmu (zero problems) for one FMU.
+fn check_and_validate(root: &std::path::Path, python: &std::path::Path, fmu: &std::path::Path) -> Result<()> {
+    banner(&format!(
+        "checking the zip layout and validating {} with FMPy (fmpy.validate_fmu)",
+        fmu.display()
+    ));
+    let bytes = read_bytes(fmu)?;
     for (name, method, needed) in archive::central_directory(&bytes)? {
         if let Some(why) = archive::check_name(&name) {
             return Err(Error::Check(format!("zip entry {name:?} {why}")));
@@ -173,20 +236,9 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
             )));
         }
     }
-    run(std::process::Command::new(&python)
-        .current_dir(&root)
+    run(std::process::Command::new(python)
+        .current_dir(root)
         .arg(root.join("build/py/validate.py"))
-        .arg(&fmu))
-    .map_err(|e| Error::Check(format!("FMPy's validation of the FMU failed: {e}")))?;
-
-    let size = bytes.len() as f64 / 1e6;
-    for line in &summary {
-        eprintln!("    {line}");
-    }
-    eprintln!(
-        "\npackaged {} ({size:.2} MB) in {:.1} s",
-        fmu.display(),
-        started.elapsed().as_secs_f64()
-    );
-    Ok(fmu)
+        .arg(fmu))
+    .map_err(|e| Error::Check(format!("FMPy's validation of {} failed: {e}", fmu.display())))
 }

@@ -28,6 +28,9 @@ pub struct Built {
     pub platform: Platform,
     /// The library as it goes into the FMU: `target/platforms/out/<platform>/<name>`.
     pub library: PathBuf,
+    /// The library of each Rust target, in [`Platform::rust_targets`] order (darwin64: the
+    /// two slices the universal binary is made of; otherwise `library` itself).
+    pub slices: Vec<PathBuf>,
     /// The toolchain of each Rust target, one line each.
     pub toolchains: Vec<String>,
     pub seconds: f64,
@@ -294,10 +297,12 @@ pub fn build(platform: Platform, toolchains: &[TargetToolchain]) -> Result<Built
             .arg(&out))?;
     } else {
         copy(&slices[0], &out)?;
+        slices = vec![out.clone()];
     }
     Ok(Built {
         platform,
         library: out,
+        slices,
         toolchains: toolchains.iter().map(TargetToolchain::describe).collect(),
         seconds: started.elapsed().as_secs_f64(),
     })

@@ -1,5 +1,6 @@
 //! The checks every packaged binary passes, whatever the platform: it exports exactly
-//! the 34 fmi2 functions of FMI 2.0 (common + Co-Simulation) and no Rust symbol, it is
+//! the 34 fmi2 functions of FMI 2.0 (common + Co-Simulation) and the 75 fmi3 functions of
+//! FMI 3.0 (one library serves both FMUs) and no Rust symbol, it is
 //! stripped, it links only system libraries every machine of that platform has, and for
 //! darwin64 both slices are there, with the install name `@rpath/TrilayerActuator.dylib`,
 //! the minimum macOS set on purpose and, on arm64, a valid ad-hoc code signature.
@@ -12,6 +13,7 @@ use std::path::Path;
 use std::process::Command;
 
 use trilayer_fmu::fmi2::types::FMI2_CS_FUNCTION_NAMES;
+use trilayer_fmu::fmi3::types::FMI3_FUNCTION_NAMES;
 
 use super::macho::{self, CPU_TYPE_ARM64, CS_ADHOC, MH_DYLIB};
 use super::{Platform, MACOS_MIN_ARM64, MACOS_MIN_X86_64};
@@ -51,6 +53,7 @@ const ZIG_LINKER_SYMBOLS: [&str; 2] = ["__mh_dylib_header", "___dso_handle"];
 fn expected_exports() -> BTreeSet<String> {
     FMI2_CS_FUNCTION_NAMES
         .iter()
+        .chain(&FMI3_FUNCTION_NAMES)
         .map(|s| s.to_string())
         .collect()
 }
@@ -75,7 +78,7 @@ fn compare_exports(platform: Platform, have: &BTreeSet<String>) -> Result<()> {
     let extra: Vec<&String> = have.difference(&want).collect();
     let absent: Vec<&String> = want.difference(have).collect();
     check(extra.is_empty() && absent.is_empty(), || {
-        format!("{platform}: exports differ from the 34 fmi2 functions: extra {extra:?}, missing {absent:?}")
+        format!("{platform}: exports differ from the 34 fmi2 and 75 fmi3 functions: extra {extra:?}, missing {absent:?}")
     })
 }
 
@@ -171,7 +174,7 @@ fn elf(platform: Platform, path: &Path, facts: &mut Vec<String>) -> Result<()> {
     }
     facts.push(format!("{want_machine} ELF shared object, stripped"));
     facts.push(format!(
-        "exports the {} fmi2 functions and nothing else",
+        "exports the {} fmi2 and fmi3 functions and nothing else",
         exports.len()
     ));
     facts.push(format!(
@@ -323,7 +326,7 @@ fn pe(bytes: &[u8], facts: &mut Vec<String>) -> Result<()> {
         info.dll_name
     ));
     facts.push(format!(
-        "exports the {} fmi2 functions and nothing else",
+        "exports the {} fmi2 and fmi3 functions and nothing else",
         info.exports.len()
     ));
     facts.push(format!("imports {}", info.imports.join(", ")));
@@ -431,7 +434,7 @@ fn mach_o(bytes: &[u8], facts: &mut Vec<String>) -> Result<()> {
         };
         let (a, b, c) = s.min_macos.unwrap_or_default();
         facts.push(format!(
-            "{arch}: dylib, install name {install_name}, minimum macOS {a}.{b}.{c}, exports the {} fmi2 functions and nothing else, links {}, {signature}",
+            "{arch}: dylib, install name {install_name}, minimum macOS {a}.{b}.{c}, exports the {} fmi2 and fmi3 functions and nothing else, links {}, {signature}",
             exports.len(),
             s.linked_libraries.join(", ")
         ));

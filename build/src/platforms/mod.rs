@@ -2,17 +2,18 @@
 //! the toolchain that builds each one here ([`toolchain`]), the build itself ([`build`])
 //! and the checks of every binary ([`inspect`], [`macho`]).
 //!
-//! | platform      | Rust target(s)                             | FMI 2.0 folder     |
-//! |---------------|--------------------------------------------|--------------------|
-//! | linux64       | x86_64-unknown-linux-gnu                   | binaries/linux64   |
-//! | win64         | x86_64-pc-windows-gnu                      | binaries/win64     |
-//! | darwin64      | x86_64-apple-darwin + aarch64-apple-darwin | binaries/darwin64  |
-//! | aarch64-linux | aarch64-unknown-linux-gnu                  | none (FMI 3 only)  |
+//! | platform      | Rust target(s)                             | FMI 2.0 folder    | FMI 3.0 folder(s)               |
+//! |---------------|--------------------------------------------|-------------------|---------------------------------|
+//! | linux64       | x86_64-unknown-linux-gnu                   | binaries/linux64  | binaries/x86_64-linux           |
+//! | win64         | x86_64-pc-windows-gnu                      | binaries/win64    | binaries/x86_64-windows         |
+//! | darwin64      | x86_64-apple-darwin + aarch64-apple-darwin | binaries/darwin64 | x86_64-darwin, aarch64-darwin   |
+//! | aarch64-linux | aarch64-unknown-linux-gnu                  | none              | binaries/aarch64-linux          |
 //!
-//! darwin64 is one universal Mach-O: FMI 2.0 has a single darwin64 folder, and FMPy (like
-//! most FMI 2 importers) looks there on Apple Silicon too. FMI 2.0 has no folder for AArch64
-//! Linux (FMPy looks in linux64 there as well), so that build is tested but not packaged;
-//! it is ready for an FMI 3 `aarch64-linux` folder.
+//! darwin64 is one universal Mach-O in FMI 2.0: it has a single darwin64 folder, and FMPy
+//! (like most FMI 2 importers) looks there on Apple Silicon too. FMI 3.0 has a folder per
+//! architecture, so the FMI 3.0 FMU ships the two slices the universal binary is made of,
+//! each in its own folder. FMI 2.0 has no folder for AArch64 Linux, so that build goes into
+//! the FMI 3.0 FMU only.
 
 pub mod build;
 pub mod driver;
@@ -65,6 +66,17 @@ impl Platform {
         match self {
             Platform::Aarch64Linux => None,
             p => Some(p.name()),
+        }
+    }
+
+    /// The folders under `binaries/` of an FMI 3.0 FMU, one per Rust target of
+    /// [`Platform::rust_targets`] (darwin64: one per slice, in the same order).
+    pub fn fmi3_folders(self) -> &'static [&'static str] {
+        match self {
+            Platform::Linux64 => &["x86_64-linux"],
+            Platform::Win64 => &["x86_64-windows"],
+            Platform::Darwin64 => &["x86_64-darwin", "aarch64-darwin"],
+            Platform::Aarch64Linux => &["aarch64-linux"],
         }
     }
 
@@ -160,5 +172,8 @@ mod tests {
             assert_eq!(p.fmi2_folder().is_some(), Platform::FMU.contains(&p), "{p}");
         }
         assert_eq!(Platform::Win64.library_name(), "TrilayerActuator.dll");
+        for p in Platform::ALL {
+            assert_eq!(p.fmi3_folders().len(), p.rust_targets().len(), "{p}");
+        }
     }
 }

@@ -27,7 +27,12 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// The platforms that go into the FMU.
+    /// Every platform built here: all go into the FMI 3.0 FMU.
+    pub fn packaged_platforms(&self) -> Vec<Platform> {
+        self.platforms.clone()
+    }
+
+    /// The platforms that go into the FMI 2.0 FMU.
     pub fn fmu_platforms(&self) -> Vec<Platform> {
         self.platforms
             .iter()
@@ -120,23 +125,22 @@ pub fn prepare() -> Result<Prepared> {
     Ok(out)
 }
 
-/// The packaged libraries (built by `package`, cached) plus aarch64-linux, each run by the
-/// C driver; every output must equal linux64's byte for byte.
+/// The packaged libraries (built by `package`, cached), each run by the C driver; every
+/// output must equal linux64's byte for byte.
 pub fn run_drivers(prepared: &Prepared) -> Result<()> {
     let mut runs: Vec<(Platform, String)> = Vec::new();
     for &p in &prepared.platforms {
         if p == Platform::Darwin64 {
             continue;
         }
-        let library = if p.fmi2_folder().is_some() {
-            platforms_dir()
-                .join("out")
-                .join(p.name())
-                .join(p.library_name())
+        let packaged = platforms_dir()
+            .join("out")
+            .join(p.name())
+            .join(p.library_name());
+        let library = if packaged.is_file() {
+            packaged
         } else {
-            banner(&format!(
-                "building {p} (tested, not packaged: FMI 2.0 has no folder for it)"
-            ));
+            banner(&format!("building {p}"));
             let t = build::toolchains(p).map_err(|m| build::missing_error(p, &m))?;
             let Built {
                 library, seconds, ..
@@ -227,7 +231,7 @@ pub fn wine_cargo_test() -> Result<()> {
 /// test` under Wine.
 pub fn test_platforms(wine_tests: bool) -> Result<()> {
     let prepared = prepare()?;
-    crate::commands::package::package_platforms(&prepared.fmu_platforms())?;
+    crate::commands::package::package_platforms(&prepared.packaged_platforms())?;
     run_drivers(&prepared)?;
     if wine_tests && prepared.platforms.contains(&Platform::Win64) {
         wine_cargo_test()?;

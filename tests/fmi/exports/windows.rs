@@ -5,6 +5,7 @@ use std::collections::BTreeSet;
 use std::ffi::{c_char, c_void, CStr, CString};
 
 use trilayer_fmu::fmi2::types::FMI2_CS_FUNCTION_NAMES;
+use trilayer_fmu::fmi3::types::FMI3_FUNCTION_NAMES;
 
 #[link(name = "kernel32")]
 extern "system" {
@@ -46,15 +47,16 @@ unsafe fn export_names(base: *const u8) -> BTreeSet<String> {
 }
 
 #[test]
-fn dll_exports_exactly_the_34_fmi2_functions() {
+fn dll_exports_exactly_the_34_fmi2_and_75_fmi3_functions() {
     let module = load();
     // SAFETY: `module` is the base of the image LoadLibraryW mapped.
     let exported = unsafe { export_names(module.cast::<u8>()) };
     let expected: BTreeSet<String> = FMI2_CS_FUNCTION_NAMES
         .iter()
+        .chain(&FMI3_FUNCTION_NAMES)
         .map(|s| s.to_string())
         .collect();
-    assert_eq!(expected.len(), 34);
+    assert_eq!(expected.len(), 34 + 75);
     assert_eq!(exported, expected, "exported functions");
     // SAFETY: nothing from the library is used after this.
     assert_ne!(unsafe { FreeLibrary(module) }, 0);
@@ -63,8 +65,8 @@ fn dll_exports_exactly_the_34_fmi2_functions() {
 #[test]
 fn every_function_resolves_with_get_proc_address() {
     let module = load();
-    for name in FMI2_CS_FUNCTION_NAMES {
-        let c = CString::new(name).expect("name");
+    for name in FMI2_CS_FUNCTION_NAMES.iter().chain(&FMI3_FUNCTION_NAMES) {
+        let c = CString::new(*name).expect("name");
         // SAFETY: `module` is a live module handle; `c` is NUL-terminated.
         let sym = unsafe { GetProcAddress(module, c.as_ptr()) };
         assert!(!sym.is_null(), "{name} does not resolve");

@@ -1,0 +1,225 @@
+//! modelDescription.xml of the FMI 3.0 FMU, generated from the same variable table
+//! (`trilayer_fmu::variables`) as the FMI 2.0 one, with the FMI 3.0 shapes:
+//!
+//! - `instantiationToken` (the FMI 2.0 GUID's place), `fmiVersion="3.0"`;
+//! - `<Float64>`, `<Int32>`, `<Boolean>` elements for Real, Integer, Boolean, with the FMI
+//!   2.0 names (scalars; `v[3]` is a legal FMI 3.0 name and keeps the FMU readable by
+//!   importers without array support);
+//! - the independent variable `time` (value reference after the table's last);
+//! - `<ModelStructure>` by value reference: `<Output>` with the feed-through
+//!   dependencies, `<InitialUnknown>` as in FMI 2.0;
+//! - `<CoSimulation>` with the capability flags this FMU has (FMU state get/set and
+//!   serialization, variable step size); no `canInterpolateInputs` (FMI 3.0 has no input
+//!   derivatives) and no `hasEventMode`.
+//!
+//! Element order follows fmi3ModelDescription.xsd. A pure function of the table, so the
+//! committed file is drift-checked byte for byte with the FMI 2.0 one (`cargo fmu codegen
+//! --check`).
+
+use quick_xml::events::{BytesDecl, Event};
+use quick_xml::Writer;
+use trilayer_fmu::fmi3::dispatch::{time_value_reference, type_name};
+use trilayer_fmu::fmi3::instance::instantiation_token;
+use trilayer_fmu::variables::{self, Causality, Initial, Slot, Start, VarType, Variable};
+
+use crate::experiment::DEFAULT_EXPERIMENT;
+use crate::log_categories::LOG_CATEGORIES;
+use crate::model_description::{
+    causality_str, comment, empty, fmt_real, initial_str, number_for, variability_str,
+    write_units, Attrs, AUTHOR, DESCRIPTION, GENERATION_DATE_AND_TIME, ZERO_AT_START,
+};
+use crate::MODEL_IDENTIFIER;
+
+/// Path of the committed file, relative to the repository root.
+pub const PATH: &str = "modelDescription/fmi3/modelDescription.xml";
+
+fn variable_attrs(v: &Variable) -> Attrs {
+    let mut a: Attrs = vec![
+        ("name", v.name.clone()),
+        ("valueReference", v.vr.to_string()),
+        ("description", v.description.clone()),
+        ("causality", causality_str(v.causality).into()),
+        ("variability", variability_str(v.variability).into()),
+    ];
+    if let Some(i) = v.initial {
+        a.push(("initial", initial_str(i).into()));
+    }
+    if v.ty == VarType::Real {
+        if let Some(u) = v.unit {
+            a.push(("unit", u.into()));
+        }
+        if let Some(du) = v.display_unit {
+            a.push(("displayUnit", du.into()));
+        }
+    }
+    if let Some(min) = v.min {
+        a.push(("min", number_for(v.ty, min)));
+    }
+    if let Some(max) = v.max {
+        a.push(("max", number_for(v.ty, max)));
+    }
+    if let Some(start) = v.start {
+        let s = match start {
+            Start::Real(x) => fmt_real(x),
+            Start::Integer(i) => i.to_string(),
+            Start::Boolean(b) => b.to_string(),
+        };
+        a.push(("start", s));
+    }
+    a
+}
+
+fn write_variables(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Result<()> {
+    let time: Attrs = vec![
+        ("name", "time".into()),
+        ("valueReference", time_value_reference().to_string()),
+        ("description", "Simulation time".into()),
+        ("causality", "independent".into()),
+        ("variability", "continuous".into()),
+        ("unit", "s".into()),
+    ];
+    empty(w, "Float64", &time)?;
+    for v in vars {
+        empty(w, type_name(v.ty), &variable_attrs(v))?;
+    }
+    Ok(())
+}
+
+/// The value references of the inputs an output depends on directly (feed-through).
+fn output_dependencies(v: &Variable, vars: &[Variable]) -> Attrs {
+    let mut vrs: Vec<u32> = v
+        .depends_on_inputs
+        .iter()
+        .filter_map(|inp| {
+            vars.iter()
+                .find(|x| matches!(x.slot, Slot::Input(i) if i == *inp))
+                .map(|x| x.vr)
+        })
+        .collect();
+    vrs.sort_unstable();
+    let deps: Vec<String> = vrs.iter().map(u32::to_string).collect();
+    let kinds: Vec<&str> = vrs.iter().map(|_| "dependent").collect();
+    vec![
+        ("valueReference", v.vr.to_string()),
+        ("dependencies", deps.join(" ")),
+        ("dependenciesKind", kinds.join(" ")),
+    ]
+}
+
+fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Result<()> {
+    w.create_element("ModelStructure")
+        .write_inner_content(|w| {
+            for v in vars.iter().filter(|v| v.causality == Causality::Output) {
+                empty(w, "Output", &output_dependencies(v, vars))?;
+            }
+            // As in FMI 2.0: outputs with initial calculated and the calculated parameters.
+            for v in vars.iter().filter(|v| {
+                (v.causality == Causality::Output && v.initial != Some(Initial::Exact))
+                    || v.causality == Causality::CalculatedParameter
+            }) {
+                let mut a: Attrs = vec![("valueReference", v.vr.to_string())];
+                if ZERO_AT_START.contains(&v.name.as_str()) {
+                    a.push(("dependencies", String::new()));
+                    a.push(("dependenciesKind", String::new()));
+                }
+                empty(w, "InitialUnknown", &a)?;
+            }
+            Ok(())
+        })?;
+    Ok(())
+}
+
+fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+    let vars = variables::variables();
+    w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
+    comment(
+        w,
+        " generated by cargo fmu codegen from src/variables.rs, do not edit ",
+    )?;
+    let root: Attrs = vec![
+        ("fmiVersion", "3.0".into()),
+        ("modelName", MODEL_IDENTIFIER.into()),
+        ("instantiationToken", instantiation_token()),
+        ("description", DESCRIPTION.into()),
+        ("author", AUTHOR.into()),
+        ("version", crate::fmu_version().into()),
+        (
+            "generationTool",
+            format!("fmu-build {}", env!("CARGO_PKG_VERSION")),
+        ),
+        ("generationDateAndTime", GENERATION_DATE_AND_TIME.into()),
+        ("variableNamingConvention", "structured".into()),
+    ];
+    w.create_element("fmiModelDescription")
+        .with_attributes(root.iter().map(|(k, v)| (*k, v.as_str())))
+        .write_inner_content(|w| {
+            let cs: Attrs = vec![
+                ("modelIdentifier", MODEL_IDENTIFIER.into()),
+                ("canHandleVariableCommunicationStepSize", "true".into()),
+                ("canGetAndSetFMUState", "true".into()),
+                ("canSerializeFMUState", "true".into()),
+            ];
+            empty(w, "CoSimulation", &cs)?;
+            write_units(w)?;
+            w.create_element("LogCategories").write_inner_content(|w| {
+                for (name, description) in LOG_CATEGORIES {
+                    let a: Attrs = vec![
+                        ("name", (*name).into()),
+                        ("description", (*description).into()),
+                    ];
+                    empty(w, "Category", &a)?;
+                }
+                Ok(())
+            })?;
+            let e = DEFAULT_EXPERIMENT;
+            let de: Attrs = vec![
+                ("startTime", fmt_real(e.start_time)),
+                ("stopTime", fmt_real(e.stop_time)),
+                ("tolerance", fmt_real(e.tolerance)),
+                ("stepSize", fmt_real(e.step_size)),
+            ];
+            empty(w, "DefaultExperiment", &de)?;
+            w.create_element("ModelVariables")
+                .write_inner_content(|w| write_variables(w, vars))?;
+            write_model_structure(w, vars)
+        })?;
+    Ok(())
+}
+
+/// The complete text of the FMI 3.0 modelDescription.xml (UTF-8, LF, final newline).
+pub fn generate() -> String {
+    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
+    write_document(&mut w).expect("writing XML into memory");
+    let mut text = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
+    text.push('\n');
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_variable_and_time_once_with_its_fmi3_type() {
+        let xml = generate();
+        let vars = variables::variables();
+        for v in vars {
+            let needle = format!("<{} name=\"{}\" valueReference=\"{}\"", type_name(v.ty), v.name, v.vr);
+            assert_eq!(xml.matches(&needle).count(), 1, "{needle}");
+        }
+        assert!(xml.contains(&format!(
+            "<Float64 name=\"time\" valueReference=\"{}\"",
+            vars.len()
+        )));
+        assert!(!xml.contains("canInterpolateInputs"));
+        assert!(!xml.contains("ScalarVariable"));
+        let n_out = vars.iter().filter(|v| v.causality == Causality::Output).count();
+        assert_eq!(xml.matches("<Output ").count(), n_out);
+        // The terminal current feeds through from U; the tip angle does not.
+        let (i, u) = (variables::by_name("i").unwrap(), variables::by_name("U").unwrap());
+        assert!(xml.contains(&format!(
+            "<Output valueReference=\"{}\" dependencies=\"{}\" dependenciesKind=\"dependent\"/>",
+            i.vr, u.vr
+        )));
+    }
+}
