@@ -1,8 +1,9 @@
 //! The shared test code of the trilayer FMU (not published): one crate instead of modules
 //! copied or `#[path]`-included into every test binary.
 //!
-//! - [`fmi`]: the FMU driven through its C ABI exactly as an importer drives it ([`fmi::Fmu`]),
-//!   with a recording logger that is a real C-variadic function ([`logger`]).
+//! - [`fmi`], [`fmi3`]: the FMI 2.0 and FMI 3.0 FMUs driven through their C ABIs as an
+//!   importer drives them ([`fmi::Fmu`], [`fmi3::Fmu3`]);
+//!   the FMI 2.0 one records through a real C-variadic logger ([`logger`]).
 //! - [`alloc`]: a counting global allocator (per thread: allocation calls and live bytes).
 //! - [`Rng`]: a small deterministic generator for random states.
 //! - [`matrix`]: the table-driven misuse matrix ([`case!`], [`matrix::run_matrix`]).
@@ -15,6 +16,7 @@
 
 pub mod alloc;
 pub mod fmi;
+pub mod fmi3;
 pub mod fuzz;
 pub mod logger;
 pub mod matrix;
