@@ -1,8 +1,10 @@
-//! Running each built library through the C importer of tests/c_driver/fmi2_driver.c:
-//! linux64 natively, win64 under Wine, aarch64-linux under qemu-user. The driver prints
-//! every result as exact bit patterns; the outputs of all platforms must be identical
-//! byte for byte (same IEEE arithmetic, same operation order: the solver uses no fused
-//! multiply-add and no platform maths beyond correctly rounded sqrt).
+//! Running each built library through the C importers of tests/c_driver/ (fmi2_driver.c
+//! and fmi3_driver.c, one per FMI version): linux64 natively, win64 under Wine,
+//! aarch64-linux under qemu-user. The drivers print every result as exact bit patterns;
+//! the outputs of all platforms must be identical byte for byte (same IEEE arithmetic,
+//! same operation order: the solver uses no fused multiply-add and no platform maths
+//! beyond correctly rounded sqrt), and the FMI 3.0 driver's experiment lines must equal
+//! the FMI 2.0 driver's.
 //!
 //! darwin64 cannot run here; [`super::inspect`] checks it structurally.
 
@@ -17,7 +19,31 @@ use super::Platform;
 use crate::process::{describe, run};
 use crate::{Error, Result};
 
-/// The driver's C source.
+/// Which FMI version's driver.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fmi {
+    V2,
+    V3,
+}
+
+impl Fmi {
+    /// The driver's C source.
+    pub fn source(self) -> &'static str {
+        match self {
+            Fmi::V2 => "tests/c_driver/fmi2_driver.c",
+            Fmi::V3 => "tests/c_driver/fmi3_driver.c",
+        }
+    }
+
+    fn stem(self) -> &'static str {
+        match self {
+            Fmi::V2 => "fmi2_driver",
+            Fmi::V3 => "fmi3_driver",
+        }
+    }
+}
+
+/// The FMI 2.0 driver's C source.
 pub const SOURCE: &str = "tests/c_driver/fmi2_driver.c";
 
 fn driver_dir() -> PathBuf {
@@ -25,12 +51,16 @@ fn driver_dir() -> PathBuf {
 }
 
 /// The C compiler for the driver of `platform` and the executable it writes.
-fn compiler(platform: Platform) -> Option<(&'static str, PathBuf)> {
+fn compiler(platform: Platform, fmi: Fmi) -> Option<(&'static str, PathBuf)> {
     let dir = driver_dir();
+    let stem = fmi.stem();
     match platform {
-        Platform::Linux64 => Some(("gcc", dir.join("fmi2_driver-linux64"))),
-        Platform::Win64 => Some(("x86_64-w64-mingw32-gcc", dir.join("fmi2_driver.exe"))),
-        Platform::Aarch64Linux => Some(("aarch64-linux-gnu-gcc", dir.join("fmi2_driver-aarch64"))),
+        Platform::Linux64 => Some(("gcc", dir.join(format!("{stem}-linux64")))),
+        Platform::Win64 => Some(("x86_64-w64-mingw32-gcc", dir.join(format!("{stem}.exe")))),
+        Platform::Aarch64Linux => Some((
+            "aarch64-linux-gnu-gcc",
+            dir.join(format!("{stem}-aarch64")),
+        )),
         Platform::Darwin64 => None,
     }
 }
@@ -56,9 +86,9 @@ pub fn runner(platform: Platform) -> std::result::Result<Vec<String>, String> {
 }
 
 /// Compile the driver for `platform`.
-fn compile(platform: Platform) -> Result<PathBuf> {
-    let (cc, exe) =
-        compiler(platform).ok_or_else(|| Error::Check(format!("no C driver for {platform}")))?;
+fn compile(platform: Platform, fmi: Fmi) -> Result<PathBuf> {
+    let (cc, exe) = compiler(platform, fmi)
+        .ok_or_else(|| Error::Check(format!("no C driver for {platform}")))?;
     std::fs::create_dir_all(driver_dir()).map_err(|source| Error::Io {
         path: driver_dir(),
         source,
@@ -67,7 +97,7 @@ fn compile(platform: Platform) -> Result<PathBuf> {
     c.current_dir(crate::repo_root())
         .args(["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-o"])
         .arg(&exe)
-        .arg(SOURCE);
+        .arg(fmi.source());
     if platform != Platform::Win64 {
         c.arg("-ldl");
     }
@@ -75,7 +105,17 @@ fn compile(platform: Platform) -> Result<PathBuf> {
     Ok(exe)
 }
 
-/// The driver's arguments after the library: GUID, the input `U`, every Real output.
+/// The driver's arguments after the library: GUID (FMI 2.0) or instantiation token
+/// (FMI 3.0), the input `U`, every Real output.
+fn experiment_args_for(fmi: Fmi) -> Vec<String> {
+    let mut args = experiment_args();
+    if fmi == Fmi::V3 {
+        args[0] = trilayer_fmu::fmi3::instance::instantiation_token();
+    }
+    args
+}
+
+/// The FMI 2.0 driver's arguments after the library.
 fn experiment_args() -> Vec<String> {
     let input = variables::by_name("U").map(|v| v.vr).unwrap_or(0);
     let outputs: Vec<String> = variables::variables()
@@ -86,9 +126,14 @@ fn experiment_args() -> Vec<String> {
     vec![variables::guid(), input.to_string(), outputs.join(",")]
 }
 
-/// Run the driver of `platform` on `library`; its standard output.
+/// Run the FMI 2.0 driver of `platform` on `library`; its standard output.
 pub fn run_driver(platform: Platform, library: &Path) -> Result<String> {
-    let exe = compile(platform)?;
+    run_driver_for(platform, library, Fmi::V2)
+}
+
+/// Run the driver of `fmi` for `platform` on `library`; its standard output.
+pub fn run_driver_for(platform: Platform, library: &Path, fmi: Fmi) -> Result<String> {
+    let exe = compile(platform, fmi)?;
     let runner = runner(platform).map_err(|why| Error::Check(format!("{platform}: {why}")))?;
     let mut c = match runner.split_first() {
         Some((program, args)) => {
@@ -104,7 +149,7 @@ pub fn run_driver(platform: Platform, library: &Path) -> Result<String> {
     } else {
         library.display().to_string()
     };
-    c.arg(library_arg).args(experiment_args());
+    c.arg(library_arg).args(experiment_args_for(fmi));
     eprintln!("    $ {}", describe(&c));
     let out = c.output().map_err(|e| Error::Command {
         what: describe(&c),
@@ -122,6 +167,21 @@ pub fn run_driver(platform: Platform, library: &Path) -> Result<String> {
         });
     }
     Ok(stdout)
+}
+
+/// The lines of a driver's output that describe the experiment's results, the same for
+/// both FMI versions (not the function count, the version strings or the FMU state's size
+/// and digest, whose byte format carries the FMI version's own header).
+pub fn experiment_lines(out: &str) -> String {
+    out.lines()
+        .filter(|l| {
+            !(l.starts_with("functions resolved")
+                || l.starts_with("fmi2GetVersion")
+                || l.starts_with("fmi3GetVersion")
+                || l.starts_with("state at t"))
+        })
+        .map(|l| format!("{l}\n"))
+        .collect()
 }
 
 /// The first line where two driver outputs differ.

@@ -162,7 +162,24 @@ pub fn run_drivers(prepared: &Prepared) -> Result<()> {
         let t0 = Instant::now();
         let out = driver::run_driver(p, &library)?;
         eprintln!("    {p}: driver ran in {:.1} s", t0.elapsed().as_secs_f64());
-        runs.push((p, out));
+        let t0 = Instant::now();
+        let out3 = driver::run_driver_for(p, &library, driver::Fmi::V3)?;
+        eprintln!(
+            "    {p}: FMI 3.0 driver ran in {:.1} s",
+            t0.elapsed().as_secs_f64()
+        );
+        // The same library through the FMI 3.0 ABI: the same results, bit for bit.
+        let (a, b) = (driver::experiment_lines(&out), driver::experiment_lines(&out3));
+        if let Some((n, x, y)) = driver::first_difference(&a, &b) {
+            return Err(Error::Check(format!(
+                "{p}: the FMI 3.0 driver's results differ from the FMI 2.0 driver's at result line {n}:\n    fmi2: {x}\n    fmi3: {y}"
+            )));
+        }
+        eprintln!(
+            "    {p}: FMI 3.0 results identical to FMI 2.0, bit for bit ({} lines)",
+            a.lines().count()
+        );
+        runs.push((p, format!("{out}{out3}")));
     }
     let Some((first, reference)) = runs.first() else {
         return Err(Error::Check("no platform ran the C driver".into()));
