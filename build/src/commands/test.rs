@@ -16,9 +16,11 @@
 //! 7. `ruff check` and `ruff format --check` of the Python code
 //! 8. the cross toolchains of every platform (scripts/install-cross.sh when missing, as
 //!    root; otherwise the platform is skipped with one line, never with CI=true)
-//! 9. `package` for linux64, win64 and darwin64 (ends with FMPy's validation)
-//! 10. the C driver (tests/c_driver) on linux64, win64 under Wine and aarch64-linux under
-//!     qemu-user, outputs compared bit for bit
+//! 9. `package`: the FMI 2.0 FMU (linux64, win64, darwin64) and the FMI 3.0 FMU (those and
+//!    aarch64-linux, darwin as two slices) from the same libraries, each validated by FMPy
+//! 10. the C drivers (tests/c_driver, FMI 2.0 and FMI 3.0) on linux64, win64 under Wine and
+//!     aarch64-linux under qemu-user, outputs compared bit for bit across platforms and
+//!     across the two FMI versions
 //! 11. `cargo test` built for Windows, run under Wine
 //! 12. documentation/index.html rendered in headless Chromium (tests/browser/)
 //! 13. pytest tests/fmpy: FMPy, the compliance-checker loop, libcosimpy, the independent
@@ -236,7 +238,7 @@ pub fn test() -> Result<()> {
         Ok(())
     }));
     steps.push(Step::run("package", || {
-        package::package_platforms(&prepared.borrow().fmu_platforms()).map(|_| ())
+        package::package_platforms(&prepared.borrow().packaged_platforms()).map(|_| ())
     }));
     steps.push(Step::run("C driver on every platform", || {
         testing::run_drivers(&prepared.borrow())
@@ -267,10 +269,20 @@ pub fn test() -> Result<()> {
             .map(|p| p.name())
             .collect();
         let names = names.join(",");
+        let names3: Vec<&str> = prepared
+            .borrow()
+            .packaged_platforms()
+            .iter()
+            .map(|p| p.name())
+            .collect();
+        let names3 = names3.join(",");
         pytest(
             &fmpy_dir,
             &fmu,
-            &[("TRILAYER_FMU_PLATFORMS", Path::new(&names))],
+            &[
+                ("TRILAYER_FMU_PLATFORMS", Path::new(&names)),
+                ("TRILAYER_FMU3_PLATFORMS", Path::new(&names3)),
+            ],
         )
     }));
 
