@@ -23,7 +23,8 @@
 //!     across the two FMI versions
 //! 11. `cargo test` built for Windows, run under Wine
 //! 12. documentation/index.html rendered in headless Chromium (tests/browser/)
-//! 13. pytest tests/fmpy: FMPy, the compliance-checker loop, libcosimpy, the independent
+//! 13. pytest tests/fmpy: FMPy (both FMUs), fmutool -check and ecospy (both FMUs), the
+//!     compliance-checker loop, libcosimpy, the independent
 //!     reference model, the README's Python blocks, the paper examples in `--quick` mode and a
 //!     four-run sweep on a two-worker Dask LocalCluster
 //!
@@ -165,6 +166,33 @@ fn chromium() -> std::result::Result<PathBuf, String> {
     which(CHROMIUM).ok_or_else(|| "apt-get installed chromium but it is not on PATH".into())
 }
 
+/// ecospy's engine links Intel TBB (`libtbb.so.12`): Debian's libtbb12, installed with
+/// apt-get when missing and we are root; otherwise the reason it is missing.
+fn libtbb() -> std::result::Result<(), String> {
+    let present = ["/usr/lib/x86_64-linux-gnu/libtbb.so.12", "/usr/lib/libtbb.so.12"]
+        .iter()
+        .any(|p| Path::new(p).is_file());
+    if present {
+        return Ok(());
+    }
+    if !can_apt() {
+        return Err("libtbb12 (for ecospy) is not installed: apt-get install libtbb12".into());
+    }
+    banner("installing Debian's libtbb12 for ecospy (apt-get, once)");
+    let apt = |args: &[&str]| {
+        run(Command::new("apt-get")
+            .args(args)
+            .env("DEBIAN_FRONTEND", "noninteractive"))
+    };
+    apt(&["install", "-y", "-q", "--no-install-recommends", "libtbb12"])
+        .or_else(|_| {
+            apt(&["update", "-q"]).and_then(|()| {
+                apt(&["install", "-y", "-q", "--no-install-recommends", "libtbb12"])
+            })
+        })
+        .map_err(|e| format!("apt-get install libtbb12 failed: {e}"))
+}
+
 pub fn test() -> Result<()> {
     let root = repo_root();
     let started = Instant::now();
@@ -262,6 +290,7 @@ pub fn test() -> Result<()> {
         },
     ));
     steps.push(Step::run("pytest tests/fmpy", || {
+        libtbb().map_err(Error::Check)?;
         let names: Vec<&str> = prepared
             .borrow()
             .fmu_platforms()
