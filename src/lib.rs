@@ -5,7 +5,8 @@
 //! Module map:
 //! - [`model`]: the physics (docs/model.md), safe Rust, usable without FMI;
 //! - [`solver`]: the stiff Rosenbrock integrator, safe Rust, knows no physics;
-//! - [`simulation`]: model + solver + inputs: one co-simulation instance's numerics;
+//! - [`simulation`]: the FMI-neutral core of one instance: parameters, experiment, inputs,
+//!   numerics (model + solver, outputs computed when read) and the one FMU-state codec;
 //! - [`variables`]: the single source of truth for every FMI variable;
 //! - `fmi2`: the C ABI, the one module allowed raw-pointer code, knows no physics. Every other
 //!   module carries `#![forbid(unsafe_code)]`.

@@ -11,6 +11,7 @@ mod table;
 
 use std::sync::LazyLock;
 
+pub use crate::model::InputVar;
 use crate::model::{Constants, Outputs, Params};
 
 /// FMI 2.0 base type.
@@ -39,24 +40,6 @@ pub enum Variability {
 pub enum Initial {
     Exact,
     Calculated,
-}
-
-/// The three inputs.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum InputVar {
-    /// Terminal voltage U, V.
-    U,
-    /// Tip force, x component in the clamp frame, N.
-    FTipX,
-    /// Tip force, y component in the clamp frame, N.
-    FTipY,
-}
-
-impl InputVar {
-    pub const ALL: [InputVar; 3] = [InputVar::U, InputVar::FTipX, InputVar::FTipY];
-    pub fn index(self) -> usize {
-        self as usize
-    }
 }
 
 /// A start value.

@@ -16,7 +16,8 @@ use std::ffi::{c_char, CStr};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use super::categories::Category;
-use super::instance::{Dynamic, Failure, FmiResult, Instance};
+use super::fmu_state::Saved;
+use super::instance::{Failure, FmiResult, Instance};
 use super::logger::Logger;
 use super::state_machine::{check, Call, MachineState};
 use super::types::fmi2Status::{self, *};
@@ -34,7 +35,7 @@ pub struct InstanceHandle {
 #[repr(C)]
 pub struct StateHandle {
     magic: u64,
-    pub state: Dynamic,
+    pub state: Saved,
 }
 
 pub fn into_component(instance: Instance) -> fmi2Component {
@@ -115,7 +116,7 @@ pub unsafe fn guarded(
         return fmi2Error;
     };
     let instance = &mut h.instance;
-    if let Err(text) = check(call, instance.d.machine) {
+    if let Err(text) = check(call, instance.machine) {
         instance.logger.log(fmi2Error, Category::StatusError, &text);
         return fmi2Error;
     }
@@ -137,7 +138,7 @@ pub unsafe fn guarded_unchecked(
         return fmi2Error;
     };
     let instance = &mut h.instance;
-    if instance.d.machine == MachineState::Fatal {
+    if instance.machine == MachineState::Fatal {
         if let Err(text) = check(call, MachineState::Fatal) {
             instance.logger.log(fmi2Error, Category::StatusError, &text);
         }
@@ -163,7 +164,7 @@ fn run(
             status
         }
         Err(payload) => {
-            instance.d.machine = MachineState::Fatal;
+            instance.machine = MachineState::Fatal;
             instance.logger.log(
                 fmi2Fatal,
                 Category::StatusFatal,
@@ -278,7 +279,7 @@ pub unsafe fn text<'a>(ptr: *const c_char, arg: &str) -> Result<&'a str, Failure
 
 // ---- FMU states ---------------------------------------------------------------------------
 
-pub fn into_fmu_state(state: Dynamic) -> fmi2FMUstate {
+pub fn into_fmu_state(state: Saved) -> fmi2FMUstate {
     Box::into_raw(Box::new(StateHandle {
         magic: STATE_MAGIC,
         state,

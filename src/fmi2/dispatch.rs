@@ -12,10 +12,10 @@
 //! - outputs read before fmi2ExitInitializationMode are the initial outputs, computed
 //!   from the current parameters and inputs.
 
-use crate::simulation::Simulation;
+use crate::model::InputVar;
 use crate::variables::{variables, Causality, Slot, VarType, Variable};
 
-use super::instance::{Failure, FmiResult, Instance};
+use super::instance::{sim_failure, Failure, FmiResult, Instance};
 use super::state_machine::MachineState;
 use super::types::fmi2Status::fmi2OK;
 
@@ -57,7 +57,7 @@ impl Instance {
     fn check_settable(&self, v: &Variable) -> Result<(), Failure> {
         match v.causality {
             Causality::Input => Ok(()),
-            Causality::Parameter => match self.d.machine {
+            Causality::Parameter => match self.machine {
                 MachineState::Instantiated | MachineState::InitializationMode => Ok(()),
                 state => Err(Failure::error(format!(
                     "fixed parameter {} (value reference {}) cannot be set in state {}; only before fmi2ExitInitializationMode",
@@ -90,16 +90,16 @@ impl Instance {
             need_sim |= Self::needs_sim(lookup(vr, VarType::Real)?);
         }
         if need_sim {
-            self.d.sim()?;
+            self.core.prepare().map_err(sim_failure)?;
         }
-        let d = &self.d;
+        let core = &self.core;
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             let v = lookup(vr, VarType::Real)?;
-            *o = match (v.slot, d.sim.as_ref()) {
-                (Slot::RealParam { get, .. }, _) => get(&d.params),
-                (Slot::Input(which), _) => d.inputs[which.index()],
-                (Slot::Output(get), Some(sim)) => get(sim.outputs()),
-                (Slot::Calculated(get), Some(sim)) => get(sim.constants()),
+            *o = match v.slot {
+                Slot::RealParam { get, .. } => get(core.params()),
+                Slot::Input(which) => core.input(which),
+                Slot::Output(get) => get(core.outputs()),
+                Slot::Calculated(get) => get(core.constants()),
                 _ => return Err(Failure::error(format!("internal: no value for {}", v.name))),
             };
         }
@@ -121,26 +121,13 @@ impl Instance {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = lookup(vr, VarType::Real)?;
             match v.slot {
-                Slot::Input(which) => {
-                    self.d.inputs[which.index()] = x;
-                    if let Some(sim) = self.d.sim.as_mut() {
-                        sim.set_input(which, x);
-                    }
-                }
-                Slot::RealParam { set, .. } => {
-                    set(&mut self.d.params, x);
-                    self.d.sim = None;
-                }
+                Slot::Input(which) => self.core.set_input(which, x),
+                Slot::RealParam { set, .. } => set(self.core.params_mut(), x),
                 _ => return Err(Failure::error(format!("internal: {} not settable", v.name))),
             }
         }
         // An input far outside the physical scale is named now, before any step crawls.
-        let warnings = self
-            .d
-            .sim
-            .as_mut()
-            .map(Simulation::take_input_warnings)
-            .unwrap_or_default();
+        let warnings = self.core.take_input_warnings();
         Ok(self.log_warnings(&warnings))
     }
 
@@ -152,7 +139,7 @@ impl Instance {
             .collect::<Result<Vec<_>, _>>()?;
         for (v, o) in vars.iter().zip(out.iter_mut()) {
             *o = match v.slot {
-                Slot::IntParam { get, .. } => get(&self.d.params),
+                Slot::IntParam { get, .. } => get(self.core.params()),
                 _ => return Err(Failure::error(format!("internal: no value for {}", v.name))),
             };
         }
@@ -170,8 +157,7 @@ impl Instance {
         for (v, &x) in vars.iter().zip(values) {
             match v.slot {
                 Slot::IntParam { set, .. } => {
-                    set(&mut self.d.params, x);
-                    self.d.sim = None;
+                    set(self.core.params_mut(), x);
                 }
                 _ => return Err(Failure::error(format!("internal: {} not settable", v.name))),
             }
@@ -187,7 +173,7 @@ impl Instance {
             .collect::<Result<Vec<_>, _>>()?;
         for (v, o) in vars.iter().zip(out.iter_mut()) {
             *o = match v.slot {
-                Slot::BoolParam { get, .. } => i32::from(get(&self.d.params)),
+                Slot::BoolParam { get, .. } => i32::from(get(self.core.params())),
                 _ => return Err(Failure::error(format!("internal: no value for {}", v.name))),
             };
         }
@@ -206,8 +192,7 @@ impl Instance {
         for (v, &x) in vars.iter().zip(values) {
             match v.slot {
                 Slot::BoolParam { set, .. } => {
-                    set(&mut self.d.params, x != 0);
-                    self.d.sim = None;
+                    set(self.core.params_mut(), x != 0);
                 }
                 _ => return Err(Failure::error(format!("internal: {} not settable", v.name))),
             }
@@ -237,7 +222,7 @@ impl Instance {
         check_lengths(vrs.len(), values.len())?;
         check_lengths(vrs.len(), orders.len())?;
         // All or nothing without allocating: check into a copy, commit it at the end.
-        let mut slopes = self.d.slopes;
+        let mut slopes = InputVar::ALL.map(|w| self.core.input_derivative(w));
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
             let v = lookup(vr, VarType::Real)?;
             let Slot::Input(which) = v.slot else {
@@ -260,7 +245,9 @@ impl Instance {
             }
             slopes[which.index()] = x;
         }
-        self.d.slopes = slopes;
+        for which in InputVar::ALL {
+            self.core.set_input_derivative(which, slopes[which.index()]);
+        }
         Ok(fmi2OK)
     }
 }

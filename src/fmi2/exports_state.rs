@@ -29,9 +29,9 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
         guarded(c, Call::GetFMUstate, |i| {
             let out = out_ref(FMUstate, "FMUstate")?;
             if out.is_null() {
-                *out = into_fmu_state(i.d.clone());
+                *out = into_fmu_state(i.fmu_state());
             } else {
-                fmu_state(*out, "*FMUstate")?.state = i.d.clone();
+                fmu_state(*out, "*FMUstate")?.state = i.fmu_state();
             }
             Ok(fmi2OK)
         })

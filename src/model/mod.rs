@@ -21,6 +21,7 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod electrical;
+mod input;
 pub mod laws;
 pub mod linalg;
 pub mod mechanics;
@@ -32,6 +33,7 @@ pub mod system;
 mod system_jacobian;
 mod trig;
 
+pub use input::InputVar;
 pub use laws::{ClampEvents, Laws};
 pub use outputs::{Constants, Outputs, STATIONS};
 pub use params::{ParamError, Params, N_MAX};

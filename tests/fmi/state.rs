@@ -178,7 +178,7 @@ fn bad_bytes_are_refused_with_what_was_wrong() {
     let mut bad_magic = good.clone();
     bad_magic[0] = b'X';
     let mut other_version = good.clone();
-    other_version[8] = 2;
+    other_version[8] = 9;
     reseal(&mut other_version);
     let mut other_guid = good.clone();
     other_guid[17] = if other_guid[17] == b'0' { b'1' } else { b'0' };
@@ -197,7 +197,7 @@ fn bad_bytes_are_refused_with_what_was_wrong() {
         (
             "other version",
             other_version,
-            "format version 2, this FMU reads version 1",
+            "format version 9, this FMU reads version 2",
         ),
         ("other GUID", other_guid, "GUID {"),
         ("oversized", oversized, "length mismatch"),

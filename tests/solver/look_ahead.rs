@@ -187,11 +187,8 @@ fn a_restored_look_ahead_continues_bit_for_bit() {
     }
     let saved = a.state();
     assert!(saved.look_ahead.is_some());
-    let mut bytes = Vec::new();
-    saved.write_bytes(&mut bytes);
-    assert_eq!(bytes.len(), IntegratorState::byte_len_ahead(2));
-    let (restored, used) = IntegratorState::read_bytes(&bytes).unwrap();
-    assert_eq!((used, &restored), (bytes.len(), &saved));
+    assert_eq!(saved.check(), Ok(()));
+    let restored: IntegratorState = saved.clone();
     let mut b = Rodas4::new(2, tol(1.0, 1.0, 2));
     b.set_state(&restored);
     assert_eq!(b.t().to_bits(), a.t().to_bits());
@@ -211,17 +208,21 @@ fn a_restored_look_ahead_continues_bit_for_bit() {
     assert_eq!(a.state(), b.state());
     assert_eq!(a.stats(), b.stats());
 
-    // Every prefix of the bytes is refused, and so is an output point outside the step.
-    for len in 0..bytes.len() {
-        assert!(IntegratorState::read_bytes(&bytes[..len]).is_err(), "{len}");
-    }
-    let word = IntegratorState::byte_len(2);
-    let mut bad = bytes.clone();
-    bad[word..word + 8].copy_from_slice(&(saved.t + 1.0).to_le_bytes());
-    assert!(IntegratorState::read_bytes(&bad).is_err());
-    let mut bad = bytes.clone();
-    bad[word + 16..word + 24].copy_from_slice(&f64::NAN.to_le_bytes());
-    assert!(IntegratorState::read_bytes(&bad).is_err());
+    // An output point outside the step is refused, and so are non-finite coefficients
+    // or coefficients of the wrong length (the byte-level refusals are the
+    // simulation's: tests/solver/simulation.rs).
+    let mut bad = saved.clone();
+    bad.look_ahead.as_mut().unwrap().t_out = saved.t + 1.0;
+    assert!(bad.check().is_err());
+    let mut bad = saved.clone();
+    bad.look_ahead.as_mut().unwrap().h = f64::NAN;
+    assert!(bad.check().is_err());
+    let mut bad = saved.clone();
+    bad.look_ahead.as_mut().unwrap().d1[1] = f64::INFINITY;
+    assert!(bad.check().is_err());
+    let mut bad = saved.clone();
+    bad.look_ahead.as_mut().unwrap().d2.pop();
+    assert!(bad.check().is_err());
 }
 
 // ---- The trilayer model ----
@@ -314,14 +315,14 @@ fn unchanged_inputs_continue_and_a_change_restarts_on_the_point() {
     }
     assert!(free > 50, "{free} of 100 points took no step");
     // An input change: the next step starts from the interpolated state at the point.
-    while !sim.integrator().is_ahead() {
+    while !sim.integrator().expect("initialized").is_ahead() {
         sim.do_step(0.01).unwrap();
     }
     let (t, y) = (sim.time(), sim.state_vector().to_vec());
     let mut fresh = sim.clone();
     sim.set_input(InputVar::U, -1.1);
     sim.do_step(1e-4).unwrap();
-    assert!(sim.integrator().internal_time() >= t + 1e-4);
+    assert!(sim.integrator().expect("initialized").internal_time() >= t + 1e-4);
     // The decision is the state's: a copy saved after the change does the same.
     fresh.set_input(InputVar::U, -1.1);
     let mut landed = Simulation::deserialize(&{
@@ -341,7 +342,7 @@ fn a_simulation_saved_while_ahead_continues_bit_for_bit() {
     let mut a = Simulation::new(Params::default(), 1e-6, 0.0).unwrap();
     a.set_input(InputVar::U, 1.1);
     let mut k = 0;
-    while !(a.integrator().is_ahead() && k > 300) {
+    while !(a.integrator().expect("initialized").is_ahead() && k > 300) {
         a.do_step(0.01).unwrap();
         k += 1;
     }
@@ -349,7 +350,7 @@ fn a_simulation_saved_while_ahead_continues_bit_for_bit() {
     a.serialize(&mut bytes);
     let mut b = Simulation::deserialize(&bytes).unwrap();
     let mut c = a.clone();
-    assert!(b.integrator().is_ahead());
+    assert!(b.integrator().expect("initialized").is_ahead());
     for j in 0..400 {
         if j == 150 {
             for s in [&mut a, &mut b, &mut c] {

@@ -47,7 +47,7 @@ fn restored_simulation_continues_bit_for_bit() {
     a.set_input_derivative(InputVar::U, 0.3);
     let mut bytes = Vec::new();
     a.serialize(&mut bytes);
-    assert_eq!(&bytes[..8], b"TRLYSIM1");
+    assert_eq!(&bytes[..8], b"TRLYCORE");
     let mut b = Simulation::deserialize(&bytes).unwrap();
     assert_eq!(out_bits(&a), out_bits(&b));
     assert_eq!(a.stats(), b.stats());
@@ -88,7 +88,7 @@ fn deserialize_never_panics_and_refuses_corrupt_bytes() {
         Err(SimError::State(_))
     ));
     let mut wrong_version = bytes.clone();
-    wrong_version[8] = 3;
+    wrong_version[8] = 9;
     assert!(matches!(
         Simulation::deserialize(&wrong_version),
         Err(SimError::State(_))

@@ -1,5 +1,6 @@
-//! The integrator state as plain data: a restored run continues bit for bit, and the byte
-//! format refuses truncated or corrupt input without panicking.
+//! The integrator state as plain data: a restored run continues bit for bit, and
+//! `IntegratorState::check` refuses states no integrator can continue from (the byte
+//! format is the simulation's, tested in tests/solver/simulation.rs).
 
 use trilayer_fmu::solver::{IntegratorState, Rodas4, Tolerances};
 
@@ -33,17 +34,13 @@ fn restored_run_continues_bit_for_bit() {
         }
     }
     let saved = a.state();
-    let mut bytes = Vec::new();
-    saved.write_bytes(&mut bytes);
-    assert_eq!(bytes.len(), IntegratorState::byte_len(2));
+    assert_eq!(saved.check(), Ok(()));
     for k in 38..=80 {
         a.advance_to(&mut sys, k as f64 * 0.0271, 100_000).unwrap();
     }
 
     // Restore into a fresh integrator (and a fresh system) and run on to t2.
-    let (restored, used) = IntegratorState::read_bytes(&bytes).unwrap();
-    assert_eq!(used, bytes.len());
-    assert_eq!(restored, saved);
+    let restored: IntegratorState = saved.clone();
     let mut sys_b = van_der_pol();
     let mut b = Rodas4::new(
         2,
@@ -70,50 +67,27 @@ fn restored_run_continues_bit_for_bit() {
 }
 
 #[test]
-fn truncated_or_corrupt_bytes_are_refused() {
+fn states_no_integrator_can_continue_from_are_refused() {
     let mut sys = van_der_pol();
     let mut a = solver();
     a.advance_to(&mut sys, 0.3, 100_000).unwrap();
-    let mut bytes = Vec::new();
-    a.state().write_bytes(&mut bytes);
-    for len in 0..bytes.len() {
-        assert!(
-            IntegratorState::read_bytes(&bytes[..len]).is_err(),
-            "length {len}"
-        );
-    }
-    // Trailing bytes are left to the caller (bytes used is reported).
-    let mut longer = bytes.clone();
-    longer.extend_from_slice(&[1, 2, 3]);
-    assert_eq!(IntegratorState::read_bytes(&longer).unwrap().1, bytes.len());
-    // Absurd dimension, NaN time, negative h, unknown flags.
-    let mut bad = bytes.clone();
-    bad[..8].copy_from_slice(&u64::MAX.to_le_bytes());
-    assert!(IntegratorState::read_bytes(&bad).is_err());
-    for (word, value) in [(1usize, f64::NAN), (2, -1.0), (3, f64::INFINITY)] {
-        let mut bad = bytes.clone();
-        bad[8 * word..8 * word + 8].copy_from_slice(&value.to_le_bytes());
-        assert!(
-            IntegratorState::read_bytes(&bad).is_err(),
-            "word {word} = {value}"
-        );
-    }
-    let mut bad = bytes.clone();
-    bad[40..48].copy_from_slice(&0x100u64.to_le_bytes());
-    assert!(IntegratorState::read_bytes(&bad).is_err());
-    // Random bit flips never panic; whatever is accepted is a usable state.
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-    for _ in 0..5000 {
-        seed ^= seed << 13;
-        seed ^= seed >> 7;
-        seed ^= seed << 17;
-        let mut b = bytes.clone();
-        let bit = (seed % (8 * b.len() as u64)) as usize;
-        b[bit / 8] ^= 1 << (bit % 8);
-        if let Ok((s, _)) = IntegratorState::read_bytes(&b) {
-            let mut r = solver();
-            r.set_state(&s);
-            let _ = r.advance_to(&mut sys, s.t + 0.01, 1000);
-        }
+    let good = a.state();
+    assert_eq!(good.check(), Ok(()));
+    type Spoil = fn(&mut IntegratorState);
+    let cases: [(&str, Spoil); 9] = [
+        ("NaN time", |s| s.t = f64::NAN),
+        ("negative h", |s| s.h = -1.0),
+        ("infinite h_acc", |s| s.h_acc = f64::INFINITY),
+        ("negative error memory", |s| s.err_acc = -1.0),
+        ("unknown flags", |s| s.flags = 0x100),
+        ("zero rtol", |s| s.tol.rtol = 0.0),
+        ("NaN atol", |s| s.tol.atol[0] = f64::NAN),
+        ("atol of another length", |s| s.tol.atol.push(1.0)),
+        ("infinite y", |s| s.y[1] = f64::INFINITY),
+    ];
+    for (what, spoil) in cases {
+        let mut bad = good.clone();
+        spoil(&mut bad);
+        assert!(bad.check().is_err(), "{what}");
     }
 }
