@@ -5,7 +5,8 @@
 //! Module map:
 //! - [`model`]: the physics (docs/model.md), safe Rust, usable without FMI;
 //! - [`solver`]: the stiff Rosenbrock integrator, safe Rust, knows no physics;
-//! - [`simulation`]: model + solver + inputs: one co-simulation instance's numerics;
+//! - [`simulation`]: the FMI-neutral core of one instance: parameters, experiment, inputs,
+//!   numerics (model + solver, outputs computed when read) and the one FMU-state codec;
 //! - [`variables`]: the single source of truth for every FMI variable;
 //! - `fmi2`, `fmi3`: the C ABIs of FMI 2.0 and FMI 3.0 (one library exports both), the
 //!   modules allowed raw-pointer code, knowing no physics. Every other
