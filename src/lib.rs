@@ -7,9 +7,14 @@
 //! - [`solver`]: the stiff Rosenbrock integrator, safe Rust, knows no physics;
 //! - [`simulation`]: model + solver + inputs: one co-simulation instance's numerics;
 //! - [`variables`]: the single source of truth for every FMI variable;
+//! - [`interface`]: the rest of the interface: model identifier, version, capabilities,
+//!   the default experiment and its drive;
+//! - [`fnv`]: the FNV-1a hash (GUID, FMU-state checksum);
 //! - `fmi2`: the C ABI, the one module allowed raw-pointer code, knows no physics. Every other
 //!   module carries `#![forbid(unsafe_code)]`.
 
+pub mod fnv;
+pub mod interface;
 pub mod model;
 pub mod simulation;
 pub mod solver;

@@ -11,7 +11,8 @@ mod table;
 
 use std::sync::LazyLock;
 
-use crate::model::{Constants, Outputs, Params};
+use crate::fnv::{fnv1a128, FNV128_OFFSET};
+use crate::model::{ConstantId, OutputId, Params};
 
 /// FMI 2.0 base type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -19,6 +20,17 @@ pub enum VarType {
     Real,
     Integer,
     Boolean,
+}
+
+impl VarType {
+    /// The FMI element name: `Real`, `Integer`, `Boolean`.
+    pub const fn fmi_name(self) -> &'static str {
+        match self {
+            VarType::Real => "Real",
+            VarType::Integer => "Integer",
+            VarType::Boolean => "Boolean",
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -29,16 +41,48 @@ pub enum Causality {
     Output,
 }
 
+impl Causality {
+    /// The attribute value, the same in FMI 2.0 and 3.0.
+    pub const fn fmi_name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variability {
     Fixed,
     Continuous,
 }
 
+impl Variability {
+    /// The attribute value, the same in FMI 2.0 and 3.0.
+    pub const fn fmi_name(self) -> &'static str {
+        match self {
+            Variability::Fixed => "fixed",
+            Variability::Continuous => "continuous",
+        }
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Initial {
     Exact,
     Calculated,
+}
+
+impl Initial {
+    /// The attribute value, the same in FMI 2.0 and 3.0.
+    pub const fn fmi_name(self) -> &'static str {
+        match self {
+            Initial::Exact => "exact",
+            Initial::Calculated => "calculated",
+        }
+    }
 }
 
 /// The three inputs.
@@ -83,8 +127,10 @@ pub enum Slot {
         set: fn(&mut Params, bool),
     },
     Input(InputVar),
-    Output(fn(&Outputs) -> f64),
-    Calculated(fn(&Constants) -> f64),
+    /// Read with [`crate::model::Outputs::get`].
+    Output(OutputId),
+    /// Read with [`crate::model::Constants::get`].
+    Calculated(ConstantId),
 }
 
 impl std::fmt::Debug for Slot {
@@ -94,8 +140,8 @@ impl std::fmt::Debug for Slot {
             Slot::IntParam { .. } => "IntParam",
             Slot::BoolParam { .. } => "BoolParam",
             Slot::Input(i) => return write!(f, "Input({i:?})"),
-            Slot::Output(_) => "Output",
-            Slot::Calculated(_) => "Calculated",
+            Slot::Output(o) => return write!(f, "Output({o:?})"),
+            Slot::Calculated(c) => return write!(f, "Calculated({c:?})"),
         };
         f.write_str(s)
     }
@@ -119,6 +165,11 @@ pub struct Variable {
     /// Value references of the inputs this output depends on directly (feed-through);
     /// only meaningful for outputs.
     pub depends_on_inputs: &'static [InputVar],
+    /// An output that is 0 at the end of Initialization Mode whatever the knowns are (the
+    /// energies are integrals from the start, the cells start uncharged, the beam at rest):
+    /// its initial unknown depends on nothing. Every other initial unknown depends on all
+    /// knowns (inputs and exact parameters).
+    pub zero_at_start: bool,
     pub slot: Slot,
 }
 
@@ -198,18 +249,10 @@ pub fn by_name(name: &str) -> Option<&'static Variable> {
 }
 
 /// A stable hash of everything in the interface, for the GUID: any change to a name,
-/// type, causality, unit or start value gives a new GUID.
+/// type, causality, unit or start value gives a new GUID (FNV-1a, 128 bit: stable across
+/// Rust versions and platforms).
 pub fn interface_hash() -> u128 {
-    // FNV-1a, 128-bit: simple, stable across Rust versions and platforms.
-    const PRIME: u128 = 0x0000000001000000000000000000013B;
-    let mut h: u128 = 0x6c62272e07bb014262b821756295c58d;
-    let mut eat = |bytes: &[u8]| {
-        for &b in bytes {
-            h ^= b as u128;
-            h = h.wrapping_mul(PRIME);
-        }
-    };
-    for v in variables() {
+    variables().iter().fold(FNV128_OFFSET, |h, v| {
         let line = format!(
             "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}\n",
             v.vr,
@@ -225,19 +268,14 @@ pub fn interface_hash() -> u128 {
             v.depends_on_inputs,
             v.display_unit
         );
-        eat(line.as_bytes());
-    }
-    h
+        fnv1a128(h, line.as_bytes())
+    })
 }
 
 /// The GUID of the FMU, `{xxxxxxxx-xxxx-xxxx-xxxx-xxxxxxxxxxxx}` from [`interface_hash`]
 /// and the crate version.
 pub fn guid() -> String {
-    let mut h = interface_hash();
-    for b in env!("CARGO_PKG_VERSION").bytes() {
-        h ^= b as u128;
-        h = h.wrapping_mul(0x0000000001000000000000000000013B);
-    }
+    let h = fnv1a128(interface_hash(), crate::interface::VERSION.as_bytes());
     let x = format!("{h:032x}");
     format!(
         "{{{}-{}-{}-{}-{}}}",
@@ -278,6 +316,112 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Each parameter row reads and writes its own field: setting one changes what it
+    /// reads and nothing any other row reads.
+    #[test]
+    fn every_parameter_slot_owns_one_field() {
+        let params: Vec<&Variable> = variables()
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter)
+            .collect();
+        let read = |p: &Params| -> Vec<f64> {
+            params
+                .iter()
+                .map(|v| match v.slot {
+                    Slot::RealParam { get, .. } => get(p),
+                    Slot::IntParam { get, .. } => f64::from(get(p)),
+                    Slot::BoolParam { get, .. } => f64::from(u8::from(get(p))),
+                    _ => panic!("{} is a parameter without a parameter slot", v.name),
+                })
+                .collect()
+        };
+        let defaults = read(&Params::default());
+        for (i, v) in params.iter().enumerate() {
+            let mut p = Params::default();
+            match v.slot {
+                Slot::RealParam { set, .. } => set(&mut p, 1234.5),
+                Slot::IntParam { set, .. } => set(&mut p, 42),
+                Slot::BoolParam { get, set } => {
+                    let flipped = !get(&p);
+                    set(&mut p, flipped)
+                }
+                _ => unreachable!(),
+            }
+            let after = read(&p);
+            for (j, w) in params.iter().enumerate() {
+                assert_eq!(
+                    after[j] != defaults[j],
+                    i == j,
+                    "setting {} changed {}",
+                    v.name,
+                    w.name
+                );
+            }
+        }
+    }
+
+    /// The output rows address every field of `Outputs` once, and the calculated rows
+    /// every field of `Constants`.
+    #[test]
+    fn output_and_constant_slots_cover_their_structs_once() {
+        use crate::model::{Constants, Outputs, STATIONS};
+        let mut o = Outputs::default();
+        let mut x = 0.0;
+        let mut next = || {
+            x += 1.0;
+            x
+        };
+        for f in [
+            &mut o.i,
+            &mut o.theta_tip,
+            &mut o.x_tip,
+            &mut o.y_tip,
+            &mut o.q,
+            &mut o.strain,
+            &mut o.w_in,
+            &mut o.w_joule,
+            &mut o.e_el,
+            &mut o.w_act,
+            &mut o.w_ext,
+            &mut o.e_kin,
+            &mut o.e_pot,
+            &mut o.w_damp,
+            &mut o.w_mod,
+        ] {
+            *f = next();
+        }
+        for a in [&mut o.v, &mut o.shape_x, &mut o.shape_y] {
+            a.iter_mut().for_each(|f| *f = next());
+        }
+        let mut seen: Vec<f64> = variables()
+            .iter()
+            .filter_map(|v| match v.slot {
+                Slot::Output(id) => Some(o.get(id)),
+                _ => None,
+            })
+            .collect();
+        seen.sort_by(f64::total_cmp);
+        let all: Vec<f64> = (1..=15 + 3 * STATIONS).map(|k| k as f64).collect();
+        assert_eq!(seen, all);
+
+        let c = Constants {
+            f: [1.0, 2.0, 3.0],
+            tau_d: 4.0,
+            tau_s: 5.0,
+            tau_l: 6.0,
+            ei: 7.0,
+            beta: 8.0,
+        };
+        let seen: Vec<f64> = variables()
+            .iter()
+            .filter_map(|v| match v.slot {
+                Slot::Calculated(id) => Some(c.get(id)),
+                _ => None,
+            })
+            .collect();
+        assert_eq!(seen, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0]);
     }
 
     #[test]

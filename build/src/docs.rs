@@ -1,9 +1,11 @@
 //! documentation/index.html of the FMU: what the model is, its equations in brief, every
 //! variable and parameter (from the table), and the default experiment with its plot.
 
-use trilayer_fmu::variables::{self, Causality, Start, VarType, Variable};
+use quick_xml::escape::escape;
+use trilayer_fmu::interface::{DefaultExperiment, LICENSE};
+use trilayer_fmu::variables::{self, Causality, Start, Variable};
 
-use crate::experiment::{DefaultExperiment, REFERENCE_ENTRY};
+use crate::experiment::REFERENCE_ENTRY;
 use crate::log_categories::LOG_CATEGORIES;
 use crate::model_description::fmt_real;
 use crate::platforms::{Platform, MACOS_MIN_ARM64, MACOS_MIN_X86_64};
@@ -11,11 +13,9 @@ use crate::platforms::{Platform, MACOS_MIN_ARM64, MACOS_MIN_X86_64};
 /// The plot of the default experiment, next to index.html in the FMU.
 pub const PLOT_ENTRY: &str = "documentation/default_experiment.png";
 
+/// Text as HTML: `&`, `<`, `>`, `'` and `"` escaped.
 fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+    escape(s).into_owned()
 }
 
 fn start(v: &Variable) -> String {
@@ -33,11 +33,7 @@ fn table(title: &str, vars: &[&Variable]) -> String {
          <th>start</th><th>min</th><th>max</th><th>description</th></tr>\n"
     );
     for v in vars {
-        let ty = match v.ty {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-        };
+        let ty = v.ty.fmi_name();
         let opt = |x: Option<f64>| x.map(fmt_real).unwrap_or_default();
         s.push_str(&format!(
             "<tr><td>{}</td><td><code>{}</code></td><td>{ty}</td><td>{}</td><td>{}</td>\
@@ -168,9 +164,9 @@ alt=\"Default experiment: voltage, current, tip angle and energies\" width=\"800
         fmt_real(e.stop_time),
         fmt_real(e.step_size),
         fmt_real(e.tolerance),
-        fmt_real(e.amplitude),
-        fmt_real(e.frequency),
-        fmt_real(e.amplitude),
+        fmt_real(e.drive.amplitude),
+        fmt_real(e.drive.frequency),
+        fmt_real(e.drive.amplitude),
     ));
     s.push_str(&fmpy_snippet_html());
     s.push_str("<h2>Log categories</h2>\n<ul>\n");
@@ -228,17 +224,6 @@ pub const PAPER: &str =
     "Nguyen et al., <i>Non-linear dynamic modeling of ultrathin conducting polymer actuators \
 including inertial effects</i> (open archive: HAL, hal-03591094)";
 
-/// The license of the FMU crate (Cargo.toml `license`).
-pub fn license() -> &'static str {
-    const MANIFEST: &str = include_str!("../../Cargo.toml");
-    MANIFEST
-        .lines()
-        .find_map(|l| l.trim().strip_prefix("license"))
-        .and_then(|r| r.trim_start().strip_prefix('='))
-        .map(|v| v.trim().trim_matches('"'))
-        .unwrap_or("see the source repository")
-}
-
 fn about_html() -> String {
     let mut s = String::new();
     s.push_str(&format!(
@@ -247,7 +232,7 @@ fn about_html() -> String {
 comparison of the model with the paper (<code>docs/paper-results.md</code>) and the build \
 instructions are in the source repository of this FMU: start with its <code>README.md</code> \
 (<code>cargo fmu package</code> builds this file).</p>\n",
-        esc(license())
+        esc(LICENSE)
     ));
     s
 }

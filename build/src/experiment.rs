@@ -1,7 +1,5 @@
-//! The default experiment and its reference result.
-//!
-//! The default experiment is the paper's drive: a ±1.1 V square wave at 0.1 Hz (starting
-//! at +1.1 V), 0 to 20 s, output (= communication) interval 0.01 s, tolerance 1e-6.
+//! The reference result of the default experiment (`trilayer_fmu::interface::
+//! DEFAULT_EXPERIMENT`, its drive included).
 //!
 //! The reference result is computed here by the safe core, `trilayer_fmu::simulation::
 //! Simulation`, driven exactly as FMPy's `simulate_fmu` drives the FMU (docs/importers.md, item 11):
@@ -10,67 +8,30 @@
 //! the step (sample-and-hold), outputs read at `t_{k+1}`. So the FMU run by FMPy with the same input table must give the same
 //! numbers (tests/fmpy/test_reference.py compares them).
 
+use trilayer_fmu::interface::DefaultExperiment;
 use trilayer_fmu::model::Params;
 use trilayer_fmu::simulation::{SimError, Simulation};
 use trilayer_fmu::variables::{self, Causality, InputVar, Slot};
 
-/// `<DefaultExperiment>` plus the drive that makes it an experiment.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct DefaultExperiment {
-    pub start_time: f64,
-    pub stop_time: f64,
-    pub step_size: f64,
-    pub tolerance: f64,
-    /// Square-wave amplitude, V.
-    pub amplitude: f64,
-    /// Square-wave frequency, Hz.
-    pub frequency: f64,
-}
-
-pub const DEFAULT_EXPERIMENT: DefaultExperiment = DefaultExperiment {
-    start_time: 0.0,
-    stop_time: 20.0,
-    step_size: 0.01,
-    tolerance: 1e-6,
-    amplitude: 1.1,
-    frequency: 0.1,
-};
-
 /// Path of the reference result inside the FMU.
 pub const REFERENCE_ENTRY: &str = "extra/reference/default_experiment.csv";
 
-impl DefaultExperiment {
-    /// The communication points, as FMPy computes them: `start + k·interval`, the last one
-    /// cut to (or equal within `math.isclose`) the stop time.
-    pub fn grid(&self) -> Vec<f64> {
-        let mut t = vec![self.start_time];
-        let mut n: u32 = 0;
-        loop {
-            let time = t[t.len() - 1];
-            if time > self.stop_time || isclose(time, self.stop_time) {
-                return t;
-            }
-            let mut next = self.start_time + f64::from(n + 1) * self.step_size;
-            if next > self.stop_time && !isclose(next, self.stop_time) {
-                next = self.stop_time;
-            }
-            t.push(next);
-            n += 1;
+/// The communication points of `e`, as FMPy computes them: `start + k·interval`, the last
+/// one cut to (or equal within `math.isclose`) the stop time.
+pub fn grid(e: &DefaultExperiment) -> Vec<f64> {
+    let mut t = vec![e.start_time];
+    let mut n: u32 = 0;
+    loop {
+        let time = t[t.len() - 1];
+        if time > e.stop_time || isclose(time, e.stop_time) {
+            return t;
         }
-    }
-
-    /// The square wave at communication point `k`: +A in the first half period, −A in the
-    /// second. At a switch point (within FMPy's `isclose`) it takes the value after the
-    /// switch, as FMPy does with a repeated time stamp in its input table, whatever the last
-    /// bits of `t_k` are.
-    pub fn square_wave(&self, grid: &[f64], k: usize) -> f64 {
-        let half_period = 0.5 / self.frequency;
-        let phase = ((grid[k] - self.start_time) / half_period + 1e-9).floor() as i64;
-        if phase.rem_euclid(2) == 0 {
-            self.amplitude
-        } else {
-            -self.amplitude
+        let mut next = e.start_time + f64::from(n + 1) * e.step_size;
+        if next > e.stop_time && !isclose(next, e.stop_time) {
+            next = e.stop_time;
         }
+        t.push(next);
+        n += 1;
     }
 }
 
@@ -117,23 +78,23 @@ pub fn reference_result(e: &DefaultExperiment) -> Result<ResultTable, SimError> 
     let mut columns = vec!["time".to_string(), "U".to_string()];
     columns.extend(outputs.iter().map(|v| v.name.clone()));
 
-    let grid = e.grid();
+    let grid = grid(e);
     let mut sim = Simulation::new(Params::default(), e.tolerance, e.start_time)?;
     let record = |sim: &Simulation, t: f64, u: f64| -> Vec<f64> {
         let o = sim.outputs();
         let mut row = vec![t, u];
         row.extend(outputs.iter().map(|v| match v.slot {
-            Slot::Output(get) => get(o),
+            Slot::Output(id) => o.get(id),
             _ => f64::NAN,
         }));
         row
     };
     // Initialization Mode: the input at the start time is set before the first sample.
-    let mut u = e.square_wave(&grid, 0);
+    let mut u = e.u_at(grid[0]);
     sim.set_input(InputVar::U, u);
     let mut rows = vec![record(&sim, grid[0], u)];
     for k in 0..grid.len() - 1 {
-        u = e.square_wave(&grid, k);
+        u = e.u_at(grid[k]);
         sim.set_input(InputVar::U, u);
         // The step rule of fmi2DoStep (src/fmi2/instance.rs): the importer's step h from its
         // communication point t_k; when the FMU's time has drifted from t_k in the last
@@ -153,10 +114,11 @@ pub fn reference_result(e: &DefaultExperiment) -> Result<ResultTable, SimError> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use trilayer_fmu::interface::DEFAULT_EXPERIMENT;
 
     #[test]
     fn grid_is_fmpy_s() {
-        let g = DEFAULT_EXPERIMENT.grid();
+        let g = grid(&DEFAULT_EXPERIMENT);
         assert_eq!(g.len(), 2001);
         assert_eq!(g[0], 0.0);
         assert_eq!(g[2000], 20.0);
@@ -164,15 +126,19 @@ mod tests {
     }
 
     #[test]
-    fn square_wave_switches_on_the_half_periods() {
+    fn square_wave_switches_on_the_half_periods_of_the_grid() {
         let e = DEFAULT_EXPERIMENT;
-        let g = e.grid();
-        assert_eq!(e.square_wave(&g, 0), 1.1);
-        assert_eq!(e.square_wave(&g, 499), 1.1);
-        assert_eq!(e.square_wave(&g, 500), -1.1);
-        assert_eq!(e.square_wave(&g, 999), -1.1);
-        assert_eq!(e.square_wave(&g, 1000), 1.1);
-        assert_eq!(e.square_wave(&g, 1500), -1.1);
+        let g = grid(&e);
+        for (k, u) in [
+            (0, 1.1),
+            (499, 1.1),
+            (500, -1.1),
+            (999, -1.1),
+            (1000, 1.1),
+            (1500, -1.1),
+        ] {
+            assert_eq!(e.u_at(g[k]), u, "k = {k}");
+        }
     }
 
     #[test]

@@ -26,8 +26,7 @@ pub mod venv;
 
 use std::path::{Path, PathBuf};
 
-/// The FMI model identifier: the name of the shared library and of the .fmu.
-pub const MODEL_IDENTIFIER: &str = "TrilayerActuator";
+pub use trilayer_fmu::interface::MODEL_IDENTIFIER;
 
 /// What went wrong in a build step; printed by `main` and turned into exit code 1.
 #[derive(Debug)]
@@ -83,24 +82,4 @@ pub fn write_file(path: &Path, contents: impl AsRef<[u8]>) -> Result<()> {
         std::fs::create_dir_all(dir).map_err(io)?;
     }
     std::fs::write(path, contents).map_err(io)
-}
-
-/// The version of the FMU crate (`trilayer-fmu`), read from its Cargo.toml at compile time
-/// so that modelDescription.xml's `version` follows the crate.
-pub fn fmu_version() -> &'static str {
-    const MANIFEST: &str = include_str!("../../Cargo.toml");
-    let mut in_package = false;
-    for line in MANIFEST.lines() {
-        let line = line.trim();
-        if line.starts_with('[') {
-            in_package = line == "[package]";
-        } else if in_package {
-            if let Some(rest) = line.strip_prefix("version") {
-                if let Some(v) = rest.trim_start().strip_prefix('=') {
-                    return v.trim().trim_matches('"');
-                }
-            }
-        }
-    }
-    "0.0.0"
 }

@@ -8,13 +8,12 @@
 
 use quick_xml::events::{BytesDecl, BytesText, Event};
 use quick_xml::Writer;
-use trilayer_fmu::variables::{
-    self, Causality, Initial, Start, VarType, Variability, Variable, UNITS,
+use trilayer_fmu::interface::{
+    AUTHOR, CAPABILITIES, DEFAULT_EXPERIMENT, DESCRIPTION, MODEL_IDENTIFIER, VERSION,
 };
+use trilayer_fmu::variables::{self, Causality, Initial, Start, VarType, Variable, UNITS};
 
-use crate::experiment::DEFAULT_EXPERIMENT;
 use crate::log_categories::LOG_CATEGORIES;
-use crate::MODEL_IDENTIFIER;
 
 /// Path of the committed file, relative to the repository root.
 pub const PATH: &str = "modelDescription/modelDescription.xml";
@@ -23,51 +22,12 @@ pub const PATH: &str = "modelDescription/modelDescription.xml";
 /// revision. Change it together with the interface (the GUID changes by itself).
 pub const GENERATION_DATE_AND_TIME: &str = "2026-12-14T00:00:00Z";
 
-pub const DESCRIPTION: &str = "Ultrathin PEDOT/NBR-PEO/PEDOT conducting-polymer trilayer \
-actuator (after Nguyen et al.): an RC transmission line coupled to a rigid-finite-element \
-beam. Voltage in; current, tip angle, beam shape and the energy budget out.";
-
-pub const AUTHOR: &str = "TrilayerActuator FMU developers";
-
-/// Outputs that are zero at the end of Initialization Mode whatever the knowns are:
-/// the energies are integrals from the start (docs/model.md §6), the cells start uncharged
-/// (§3: Q_i = 0) and the beam starts at rest in its rest shape (§5: θ = θ⁰, θ̇ = 0, so
-/// E_kin = E_pot = 0). They get `dependencies=""` among the InitialUnknowns; every other
-/// initial unknown depends on the parameters (and i, v[k] also on U), so it leaves the
-/// attribute out, which means "depends on all knowns" (inputs and exact parameters).
-pub const ZERO_AT_START: &[&str] = &[
-    "Q", "W_in", "W_joule", "E_el", "W_act", "W_ext", "E_kin", "E_pot", "W_damp", "W_mod",
-];
-
 /// A number as xs:double text: the shortest text that reads back as the same f64.
 pub fn fmt_real(x: f64) -> String {
     let s = format!("{x:?}");
     match s.strip_suffix(".0") {
         Some(int) => int.to_string(),
         None => s,
-    }
-}
-
-fn causality_str(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-    }
-}
-
-fn variability_str(v: Variability) -> &'static str {
-    match v {
-        Variability::Fixed => "fixed",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial_str(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Calculated => "calculated",
     }
 }
 
@@ -91,19 +51,14 @@ fn comment(w: &mut Writer<Vec<u8>>, text: &str) -> std::io::Result<()> {
 
 fn type_element(v: &Variable) -> (&'static str, Attrs) {
     let mut a: Attrs = Vec::new();
-    let name = match v.ty {
-        VarType::Real => {
-            if let Some(u) = v.unit {
-                a.push(("unit", u.into()));
-            }
-            if let Some(du) = v.display_unit {
-                a.push(("displayUnit", du.into()));
-            }
-            "Real"
+    if v.ty == VarType::Real {
+        if let Some(u) = v.unit {
+            a.push(("unit", u.into()));
         }
-        VarType::Integer => "Integer",
-        VarType::Boolean => "Boolean",
-    };
+        if let Some(du) = v.display_unit {
+            a.push(("displayUnit", du.into()));
+        }
+    }
     if let Some(min) = v.min {
         a.push(("min", number_for(v.ty, min)));
     }
@@ -118,7 +73,7 @@ fn type_element(v: &Variable) -> (&'static str, Attrs) {
         };
         a.push(("start", s));
     }
-    (name, a)
+    (v.ty.fmi_name(), a)
 }
 
 /// min/max are f64 in the table; an Integer's must be written as xs:int.
@@ -136,11 +91,11 @@ fn write_variables(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Resul
             ("name", v.name.clone()),
             ("valueReference", v.vr.to_string()),
             ("description", v.description.clone()),
-            ("causality", causality_str(v.causality).into()),
-            ("variability", variability_str(v.variability).into()),
+            ("causality", v.causality.fmi_name().into()),
+            ("variability", v.variability.fmi_name().into()),
         ];
         if let Some(i) = v.initial {
-            attrs.push(("initial", initial_str(i).into()));
+            attrs.push(("initial", i.fmi_name().into()));
         }
         let (ty, ty_attrs) = type_element(v);
         w.create_element("ScalarVariable")
@@ -201,7 +156,7 @@ fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io:
                     .write_inner_content(|w| {
                         for v in &initial {
                             let mut a: Attrs = vec![("index", index_of(v).to_string())];
-                            if ZERO_AT_START.contains(&v.name.as_str()) {
+                            if v.zero_at_start {
                                 a.push(("dependencies", String::new()));
                                 a.push(("dependenciesKind", String::new()));
                             }
@@ -245,7 +200,6 @@ fn write_units(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
 
 fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     let vars = variables::variables();
-    let version = crate::fmu_version();
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     comment(
         w,
@@ -257,7 +211,7 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
         ("guid", variables::guid()),
         ("description", DESCRIPTION.into()),
         ("author", AUTHOR.into()),
-        ("version", version.into()),
+        ("version", VERSION.into()),
         (
             "generationTool",
             format!("fmu-build {}", env!("CARGO_PKG_VERSION")),
@@ -269,15 +223,34 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     w.create_element("fmiModelDescription")
         .with_attributes(root.iter().map(|(k, v)| (*k, v.as_str())))
         .write_inner_content(|w| {
+            let c = CAPABILITIES;
             let cs: Attrs = vec![
                 ("modelIdentifier", MODEL_IDENTIFIER.into()),
-                ("canHandleVariableCommunicationStepSize", "true".into()),
-                ("canInterpolateInputs", "true".into()),
-                ("maxOutputDerivativeOrder", "0".into()),
-                ("canGetAndSetFMUstate", "true".into()),
-                ("canSerializeFMUstate", "true".into()),
-                ("canNotUseMemoryManagementFunctions", "true".into()),
-                ("providesDirectionalDerivative", "false".into()),
+                (
+                    "canHandleVariableCommunicationStepSize",
+                    c.can_handle_variable_communication_step_size.to_string(),
+                ),
+                ("canInterpolateInputs", c.can_interpolate_inputs.to_string()),
+                (
+                    "maxOutputDerivativeOrder",
+                    c.max_output_derivative_order.to_string(),
+                ),
+                (
+                    "canGetAndSetFMUstate",
+                    c.can_get_and_set_fmu_state.to_string(),
+                ),
+                (
+                    "canSerializeFMUstate",
+                    c.can_serialize_fmu_state.to_string(),
+                ),
+                (
+                    "canNotUseMemoryManagementFunctions",
+                    c.can_not_use_memory_management_functions.to_string(),
+                ),
+                (
+                    "providesDirectionalDerivative",
+                    c.provides_directional_derivative.to_string(),
+                ),
             ];
             empty(w, "CoSimulation", &cs)?;
             write_units(w)?;
@@ -336,14 +309,6 @@ mod tests {
         }
         assert_eq!(fmt_real(20.0), "20");
         assert_eq!(fmt_real(1e-6), "1e-6");
-    }
-
-    #[test]
-    fn zero_at_start_names_are_outputs() {
-        for name in ZERO_AT_START {
-            let v = variables::by_name(name).unwrap_or_else(|| panic!("{name} not in the table"));
-            assert_eq!(v.causality, Causality::Output, "{name}");
-        }
     }
 
     #[test]

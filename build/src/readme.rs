@@ -1,7 +1,7 @@
 //! The README's variable table, generated from `trilayer_fmu::variables` between the
 //! markers `<!-- variables:begin -->` and `<!-- variables:end -->`.
 
-use trilayer_fmu::variables::{self, Causality, Start, VarType, Variable};
+use trilayer_fmu::variables::{self, Causality, Start, Variable};
 
 use crate::model_description::fmt_real;
 
@@ -15,14 +15,6 @@ fn causality(c: Causality) -> &'static str {
         Causality::Output => "output",
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculated parameter",
-    }
-}
-
-fn ty(t: VarType) -> &'static str {
-    match t {
-        VarType::Real => "Real",
-        VarType::Integer => "Integer",
-        VarType::Boolean => "Boolean",
     }
 }
 
@@ -53,7 +45,7 @@ pub fn variable_table() -> String {
             v.vr,
             v.name,
             causality(v.causality),
-            ty(v.ty),
+            v.ty.fmi_name(),
             v.unit.unwrap_or(""),
             start(v),
             cell(&v.description),

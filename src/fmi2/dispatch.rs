@@ -19,14 +19,6 @@ use super::instance::{Failure, FmiResult, Instance};
 use super::state_machine::MachineState;
 use super::types::fmi2Status::fmi2OK;
 
-fn type_name(ty: VarType) -> &'static str {
-    match ty {
-        VarType::Real => "Real",
-        VarType::Integer => "Integer",
-        VarType::Boolean => "Boolean",
-    }
-}
-
 /// The variable of `vr`, checked to be of type `ty`.
 fn lookup(vr: u32, ty: VarType) -> Result<&'static Variable, Failure> {
     let v = variables()
@@ -36,8 +28,8 @@ fn lookup(vr: u32, ty: VarType) -> Result<&'static Variable, Failure> {
         return Err(Failure::error(format!(
             "variable {} (value reference {vr}) is {}, not {}",
             v.name,
-            type_name(v.ty),
-            type_name(ty)
+            v.ty.fmi_name(),
+            ty.fmi_name()
         )));
     }
     Ok(v)
@@ -98,8 +90,8 @@ impl Instance {
             *o = match (v.slot, d.sim.as_ref()) {
                 (Slot::RealParam { get, .. }, _) => get(&d.params),
                 (Slot::Input(which), _) => d.inputs[which.index()],
-                (Slot::Output(get), Some(sim)) => get(sim.outputs()),
-                (Slot::Calculated(get), Some(sim)) => get(sim.constants()),
+                (Slot::Output(id), Some(sim)) => sim.outputs().get(id),
+                (Slot::Calculated(id), Some(sim)) => sim.constants().get(id),
                 _ => return Err(Failure::error(format!("internal: no value for {}", v.name))),
             };
         }

@@ -17,6 +17,7 @@ use super::boundary::{
     free_component, guarded, guarded_instantiate, guarded_unchecked, into_component, out_ref,
     slice, slice_mut, text,
 };
+use super::capabilities;
 use super::categories::Category;
 use super::instance::Instance;
 use super::logger::Logger;
@@ -294,7 +295,7 @@ pub unsafe extern "C" fn fmi2SetString(
     }
 }
 
-/// Not provided (no providesDirectionalDerivative): logs why and returns fmi2Error.
+/// Not provided (`interface::CAPABILITIES`): logs why and returns fmi2Error.
 ///
 /// # Safety
 /// Common contract.
@@ -310,8 +311,8 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 ) -> fmi2Status {
     // SAFETY: common contract; no other argument is read.
     unsafe {
-        guarded(c, Call::GetDirectionalDerivative, |i| {
-            i.get_directional_derivative()
+        guarded(c, Call::GetDirectionalDerivative, |_| {
+            capabilities::directional_derivative()
         })
     }
 }
@@ -335,6 +336,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     // SAFETY: common contract; the helpers check NULL against nvr.
     unsafe {
         guarded(c, Call::SetRealInputDerivatives, |i| {
+            capabilities::input_derivatives()?;
             let vr = slice(vr, nvr, "vr[]")?;
             let order = slice(order, nvr, "order[]")?;
             let value = slice(value, nvr, "value[]")?;
@@ -343,7 +345,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     }
 }
 
-/// Not provided (no maxOutputDerivativeOrder): logs why and returns fmi2Error.
+/// Not provided (`interface::CAPABILITIES`): logs why and returns fmi2Error.
 ///
 /// # Safety
 /// Common contract.
@@ -357,8 +359,8 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
 ) -> fmi2Status {
     // SAFETY: common contract; no other argument is read.
     unsafe {
-        guarded(c, Call::GetRealOutputDerivatives, |i| {
-            i.get_real_output_derivatives()
+        guarded(c, Call::GetRealOutputDerivatives, |_| {
+            capabilities::output_derivatives()
         })
     }
 }

@@ -6,6 +6,7 @@
 use super::boundary::{
     fmu_state, free_fmu_state, guarded, into_fmu_state, out_ref, slice, slice_mut,
 };
+use super::capabilities;
 use super::fmu_state::{deserialize, serialize};
 use super::instance::Failure;
 use super::state_machine::Call;
@@ -27,6 +28,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
         guarded(c, Call::GetFMUstate, |i| {
+            capabilities::fmu_state()?;
             let out = out_ref(FMUstate, "FMUstate")?;
             if out.is_null() {
                 *out = into_fmu_state(i.d.clone());
@@ -47,6 +49,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
         guarded(c, Call::SetFMUstate, |i| {
+            capabilities::fmu_state()?;
             let h = fmu_state(FMUstate, "FMUstate")?;
             i.set_fmu_state(&h.state)
         })
@@ -65,6 +68,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
         guarded(c, Call::FreeFMUstate, |_| {
+            capabilities::fmu_state()?;
             free_fmu_state(out_ref(FMUstate, "FMUstate")?)?;
             Ok(fmi2OK)
         })
@@ -82,6 +86,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
         guarded(c, Call::SerializedFMUstateSize, |_| {
+            capabilities::serialization()?;
             let h = fmu_state(FMUstate, "FMUstate")?;
             let out = out_ref(size, "size")?;
             *out = serialize(&h.state).len();
@@ -105,6 +110,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
         guarded(c, Call::SerializeFMUstate, |_| {
+            capabilities::serialization()?;
             let h = fmu_state(FMUstate, "FMUstate")?;
             let bytes = serialize(&h.state);
             if size < bytes.len() {
@@ -137,6 +143,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
         guarded(c, Call::DeSerializeFMUstate, |_| {
+            capabilities::serialization()?;
             let bytes = slice(serializedState as *const u8, size, "serializedState[]")?;
             let out = out_ref(FMUstate, "FMUstate")?;
             let state = deserialize(bytes)

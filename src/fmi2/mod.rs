@@ -8,6 +8,7 @@
 //! - [`instance`] and [`dispatch`] (safe): the instance, its life cycle, `fmi2DoStep`,
 //!   and the get/set dispatch through `crate::variables`;
 //! - [`fmu_state`] (safe): the versioned, checksummed byte format of FMU states;
+//! - [`capabilities`] (safe): the calls the declared capability flags switch off, refused;
 //! - [`logger`]: the importer's logger, called with "%s"; [`categories`] (safe): the log
 //!   categories, also used by the packager for `<LogCategories>` ([`LOG_CATEGORIES`]).
 //!
@@ -45,6 +46,7 @@
 //!   reach) and fmi2Instantiate with NULL callbacks return fmi2Error / NULL silently.
 
 pub mod boundary;
+pub mod capabilities;
 pub mod categories;
 pub mod dispatch;
 pub mod exports;

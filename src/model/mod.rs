@@ -33,6 +33,6 @@ mod system_jacobian;
 mod trig;
 
 pub use laws::{ClampEvents, Laws};
-pub use outputs::{Constants, Outputs, STATIONS};
+pub use outputs::{ConstantId, Constants, OutputId, Outputs, STATIONS};
 pub use params::{ParamError, Params, N_MAX};
 pub use system::{Actuator, Input, ENERGIES};

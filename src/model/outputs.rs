@@ -48,3 +48,78 @@ pub struct Constants {
     /// Stiffness-proportional damping factor β = 2ζ/ω₁, s.
     pub beta: f64,
 }
+
+/// One output of [`Outputs`] by name, a station's by its index `k < STATIONS`: how the
+/// variable table addresses the outputs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputId {
+    I,
+    ThetaTip,
+    XTip,
+    YTip,
+    Q,
+    Strain,
+    WIn,
+    WJoule,
+    EEl,
+    WAct,
+    WExt,
+    EKin,
+    EPot,
+    WDamp,
+    WMod,
+    V(usize),
+    ShapeX(usize),
+    ShapeY(usize),
+}
+
+impl Outputs {
+    /// The value of output `id` (a station index past `STATIONS - 1` panics, as indexing does).
+    pub fn get(&self, id: OutputId) -> f64 {
+        match id {
+            OutputId::I => self.i,
+            OutputId::ThetaTip => self.theta_tip,
+            OutputId::XTip => self.x_tip,
+            OutputId::YTip => self.y_tip,
+            OutputId::Q => self.q,
+            OutputId::Strain => self.strain,
+            OutputId::WIn => self.w_in,
+            OutputId::WJoule => self.w_joule,
+            OutputId::EEl => self.e_el,
+            OutputId::WAct => self.w_act,
+            OutputId::WExt => self.w_ext,
+            OutputId::EKin => self.e_kin,
+            OutputId::EPot => self.e_pot,
+            OutputId::WDamp => self.w_damp,
+            OutputId::WMod => self.w_mod,
+            OutputId::V(k) => self.v[k],
+            OutputId::ShapeX(k) => self.shape_x[k],
+            OutputId::ShapeY(k) => self.shape_y[k],
+        }
+    }
+}
+
+/// One constant of [`Constants`]; `F(k)` is the natural frequency f_{k+1}, `k < 3`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ConstantId {
+    F(usize),
+    TauD,
+    TauS,
+    TauL,
+    Ei,
+    Beta,
+}
+
+impl Constants {
+    /// The value of constant `id`.
+    pub fn get(&self, id: ConstantId) -> f64 {
+        match id {
+            ConstantId::F(k) => self.f[k],
+            ConstantId::TauD => self.tau_d,
+            ConstantId::TauS => self.tau_s,
+            ConstantId::TauL => self.tau_l,
+            ConstantId::Ei => self.ei,
+            ConstantId::Beta => self.beta,
+        }
+    }
+}

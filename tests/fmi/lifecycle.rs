@@ -17,7 +17,7 @@ fn sim_outputs(sim: &Simulation) -> Vec<f64> {
     output_vrs()
         .iter()
         .map(|&vr| match variables()[vr as usize].slot {
-            Slot::Output(get) => get(sim.outputs()),
+            Slot::Output(id) => sim.outputs().get(id),
             _ => unreachable!(),
         })
         .collect()

@@ -5,13 +5,14 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use trilayer_fmu::interface::{DEFAULT_EXPERIMENT, VERSION};
 use trilayer_fmu::variables;
 
 use crate::archive::{self, Entry};
-use crate::experiment::{self, DEFAULT_EXPERIMENT, REFERENCE_ENTRY};
+use crate::experiment::{self, REFERENCE_ENTRY};
 use crate::platforms::{build, inspect, Platform};
 use crate::process::{banner, run, target_dir};
-use crate::{docs, fmu_version, model_description, repo_root, venv, write_file};
+use crate::{docs, model_description, repo_root, venv, write_file};
 use crate::{Error, Result, MODEL_IDENTIFIER};
 
 /// Where the FMU is written.
@@ -121,7 +122,7 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
     let html = docs::index_html(
         &DEFAULT_EXPERIMENT,
         &variables::guid(),
-        fmu_version(),
+        VERSION,
         &docs::platform_rows(&folders),
     );
 
