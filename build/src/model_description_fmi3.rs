@@ -20,15 +20,15 @@ use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use trilayer_fmu::fmi3::dispatch::{time_value_reference, type_name};
 use trilayer_fmu::fmi3::instance::instantiation_token;
+use trilayer_fmu::interface::{
+    AUTHOR, CAPABILITIES, DEFAULT_EXPERIMENT, DESCRIPTION, MODEL_IDENTIFIER, VERSION,
+};
 use trilayer_fmu::variables::{self, Causality, Initial, Slot, Start, VarType, Variable};
 
-use crate::experiment::DEFAULT_EXPERIMENT;
 use crate::log_categories::LOG_CATEGORIES;
 use crate::model_description::{
-    causality_str, comment, empty, fmt_real, initial_str, number_for, variability_str,
-    write_units, Attrs, AUTHOR, DESCRIPTION, GENERATION_DATE_AND_TIME, ZERO_AT_START,
+    comment, empty, fmt_real, number_for, write_units, Attrs, GENERATION_DATE_AND_TIME,
 };
-use crate::MODEL_IDENTIFIER;
 
 /// Path of the committed file, relative to the repository root.
 pub const PATH: &str = "modelDescription/fmi3/modelDescription.xml";
@@ -38,11 +38,11 @@ fn variable_attrs(v: &Variable) -> Attrs {
         ("name", v.name.clone()),
         ("valueReference", v.vr.to_string()),
         ("description", v.description.clone()),
-        ("causality", causality_str(v.causality).into()),
-        ("variability", variability_str(v.variability).into()),
+        ("causality", v.causality.fmi_name().into()),
+        ("variability", v.variability.fmi_name().into()),
     ];
     if let Some(i) = v.initial {
-        a.push(("initial", initial_str(i).into()));
+        a.push(("initial", i.fmi_name().into()));
     }
     if v.ty == VarType::Real {
         if let Some(u) = v.unit {
@@ -118,7 +118,7 @@ fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io:
                     || v.causality == Causality::CalculatedParameter
             }) {
                 let mut a: Attrs = vec![("valueReference", v.vr.to_string())];
-                if ZERO_AT_START.contains(&v.name.as_str()) {
+                if v.zero_at_start {
                     a.push(("dependencies", String::new()));
                     a.push(("dependenciesKind", String::new()));
                 }
@@ -142,7 +142,7 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
         ("instantiationToken", instantiation_token()),
         ("description", DESCRIPTION.into()),
         ("author", AUTHOR.into()),
-        ("version", crate::fmu_version().into()),
+        ("version", VERSION.into()),
         (
             "generationTool",
             format!("fmu-build {}", env!("CARGO_PKG_VERSION")),
@@ -153,11 +153,22 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     w.create_element("fmiModelDescription")
         .with_attributes(root.iter().map(|(k, v)| (*k, v.as_str())))
         .write_inner_content(|w| {
+            // The flags FMI 3.0 shares with FMI 2.0, from the one list of capabilities;
+            // canInterpolateInputs has no FMI 3.0 counterpart, the memory functions are gone.
+            let c = &CAPABILITIES;
+            let flag = |b: bool| b.to_string();
             let cs: Attrs = vec![
                 ("modelIdentifier", MODEL_IDENTIFIER.into()),
-                ("canHandleVariableCommunicationStepSize", "true".into()),
-                ("canGetAndSetFMUState", "true".into()),
-                ("canSerializeFMUState", "true".into()),
+                (
+                    "canHandleVariableCommunicationStepSize",
+                    flag(c.can_handle_variable_communication_step_size),
+                ),
+                ("canGetAndSetFMUState", flag(c.can_get_and_set_fmu_state)),
+                ("canSerializeFMUState", flag(c.can_serialize_fmu_state)),
+                (
+                    "providesDirectionalDerivatives",
+                    flag(c.provides_directional_derivative),
+                ),
             ];
             empty(w, "CoSimulation", &cs)?;
             write_units(w)?;
@@ -204,7 +215,12 @@ mod tests {
         let xml = generate();
         let vars = variables::variables();
         for v in vars {
-            let needle = format!("<{} name=\"{}\" valueReference=\"{}\"", type_name(v.ty), v.name, v.vr);
+            let needle = format!(
+                "<{} name=\"{}\" valueReference=\"{}\"",
+                type_name(v.ty),
+                v.name,
+                v.vr
+            );
             assert_eq!(xml.matches(&needle).count(), 1, "{needle}");
         }
         assert!(xml.contains(&format!(
@@ -213,10 +229,16 @@ mod tests {
         )));
         assert!(!xml.contains("canInterpolateInputs"));
         assert!(!xml.contains("ScalarVariable"));
-        let n_out = vars.iter().filter(|v| v.causality == Causality::Output).count();
+        let n_out = vars
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .count();
         assert_eq!(xml.matches("<Output ").count(), n_out);
         // The terminal current feeds through from U; the tip angle does not.
-        let (i, u) = (variables::by_name("i").unwrap(), variables::by_name("U").unwrap());
+        let (i, u) = (
+            variables::by_name("i").unwrap(),
+            variables::by_name("U").unwrap(),
+        );
         assert!(xml.contains(&format!(
             "<Output valueReference=\"{}\" dependencies=\"{}\" dependenciesKind=\"dependent\"/>",
             i.vr, u.vr

@@ -18,7 +18,8 @@ use crate::fmi2::categories::Category;
 use crate::fmi2::instance::{Failure, FmiResult};
 use crate::fmi2::types::fmi2Status;
 
-use super::instance::{Instance, Snapshot};
+use super::fmu_state::Saved;
+use super::instance::Instance;
 use super::logger::Logger;
 use super::state_machine::{check, Call, MachineState};
 use super::types::fmi3Status::{self, *};
@@ -36,7 +37,7 @@ pub struct InstanceHandle {
 #[repr(C)]
 pub struct StateHandle {
     magic: u64,
-    pub state: Snapshot,
+    pub state: Saved,
 }
 
 /// The FMI 3.0 status of a shared-code status (the same numbers; fmi2Pending, which
@@ -160,7 +161,10 @@ pub fn guarded_instantiate(
     match catch_unwind(AssertUnwindSafe(f)) {
         Ok(c) => c,
         Err(payload) => {
-            let text = format!("{name}: internal error (panic: {})", panic_text(payload.as_ref()));
+            let text = format!(
+                "{name}: internal error (panic: {})",
+                panic_text(payload.as_ref())
+            );
             let _ = catch_unwind(AssertUnwindSafe(|| {
                 logger().log(fmi3Fatal, Category::StatusFatal, &text)
             }));
@@ -171,7 +175,7 @@ pub fn guarded_instantiate(
 
 // ---- FMU states ---------------------------------------------------------------------------
 
-pub fn into_fmu_state(state: Snapshot) -> fmi3FMUState {
+pub fn into_fmu_state(state: Saved) -> fmi3FMUState {
     Box::into_raw(Box::new(StateHandle {
         magic: STATE_MAGIC,
         state,

@@ -12,9 +12,8 @@
 //! before fmi3ExitInitializationMode only; outputs, calculated parameters and `time` never;
 //! a Float64 must be finite.
 
-use crate::fmi2::instance::{Failure, FmiResult};
+use crate::fmi2::instance::{sim_failure, Failure, FmiResult};
 use crate::fmi2::types::fmi2Status::fmi2OK;
-use crate::simulation::Simulation;
 use crate::variables::{variables, Causality, Slot, VarType, Variable};
 
 use super::instance::Instance;
@@ -127,17 +126,17 @@ impl Instance {
             }
         }
         if need_sim {
-            self.d.sim()?;
+            self.core.prepare().map_err(sim_failure)?;
         }
-        let d = &self.d;
+        let core = &self.core;
         for (&vr, o) in vrs.iter().zip(out.iter_mut()) {
             *o = match lookup(vr, "Float64")? {
-                Target::Time => d.time(),
-                Target::Var(v) => match (v.slot, d.sim.as_ref()) {
-                    (Slot::RealParam { get, .. }, _) => get(&d.params),
-                    (Slot::Input(which), _) => d.inputs[which.index()],
-                    (Slot::Output(get), Some(sim)) => get(sim.outputs()),
-                    (Slot::Calculated(get), Some(sim)) => get(sim.constants()),
+                Target::Time => core.time(),
+                Target::Var(v) => match v.slot {
+                    Slot::RealParam { get, .. } => get(core.params()),
+                    Slot::Input(which) => core.input(which),
+                    Slot::Output(id) => core.outputs().get(id),
+                    Slot::Calculated(id) => core.constants().get(id),
                     _ => return Err(Failure::error(format!("internal: no value for {}", v.name))),
                 },
             };
@@ -159,25 +158,13 @@ impl Instance {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.check_settable(lookup(vr, "Float64")?, vr)?;
             match v.slot {
-                Slot::Input(which) => {
-                    self.d.inputs[which.index()] = x;
-                    if let Some(sim) = self.d.sim.as_mut() {
-                        sim.set_input(which, x);
-                    }
-                }
-                Slot::RealParam { set, .. } => {
-                    set(&mut self.d.params, x);
-                    self.d.sim = None;
-                }
+                Slot::Input(which) => self.core.set_input(which, x),
+                Slot::RealParam { set, .. } => set(self.core.params_mut(), x),
                 _ => return Err(Failure::error(format!("internal: {} not settable", v.name))),
             }
         }
-        let warnings = self
-            .d
-            .sim
-            .as_mut()
-            .map(Simulation::take_input_warnings)
-            .unwrap_or_default();
+        // An input far outside the physical scale is named now, before any step crawls.
+        let warnings = self.core.take_input_warnings();
         Ok(self.log_warnings(&warnings))
     }
 
@@ -191,7 +178,7 @@ impl Instance {
                 Target::Var(Variable {
                     slot: Slot::IntParam { get, .. },
                     ..
-                }) => get(&self.d.params),
+                }) => get(self.core.params()),
                 _ => return Err(Failure::error(format!("internal: no Int32 value for {vr}"))),
             };
         }
@@ -206,10 +193,7 @@ impl Instance {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.check_settable(lookup(vr, "Int32")?, vr)?;
             match v.slot {
-                Slot::IntParam { set, .. } => {
-                    set(&mut self.d.params, x);
-                    self.d.sim = None;
-                }
+                Slot::IntParam { set, .. } => set(self.core.params_mut(), x),
                 _ => return Err(Failure::error(format!("internal: {} not settable", v.name))),
             }
         }
@@ -227,8 +211,12 @@ impl Instance {
                 Target::Var(Variable {
                     slot: Slot::BoolParam { get, .. },
                     ..
-                }) => u8::from(get(&self.d.params)),
-                _ => return Err(Failure::error(format!("internal: no Boolean value for {vr}"))),
+                }) => u8::from(get(self.core.params())),
+                _ => {
+                    return Err(Failure::error(format!(
+                        "internal: no Boolean value for {vr}"
+                    )))
+                }
             };
         }
         Ok(fmi2OK)
@@ -242,10 +230,7 @@ impl Instance {
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.check_settable(lookup(vr, "Boolean")?, vr)?;
             match v.slot {
-                Slot::BoolParam { set, .. } => {
-                    set(&mut self.d.params, x != 0);
-                    self.d.sim = None;
-                }
+                Slot::BoolParam { set, .. } => set(self.core.params_mut(), x != 0),
                 _ => return Err(Failure::error(format!("internal: {} not settable", v.name))),
             }
         }

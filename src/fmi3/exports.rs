@@ -21,12 +21,12 @@ use crate::fmi2::instance::Failure;
 use crate::fmi2::types::fmi2Status::fmi2OK;
 
 use super::boundary::{
-    free_fmu_state, free_instance, fmu_state, guarded, guarded_instantiate, into_fmu_state,
+    fmu_state, free_fmu_state, free_instance, guarded, guarded_instantiate, into_fmu_state,
     into_instance,
 };
 use super::dispatch::{check_n_values, no_variables_of};
 use super::fmu_state::{deserialize, serialize};
-use super::instance::{Instance, Instantiation, StepReport};
+use super::instance::{Instance, Instantiation};
 use super::logger::Logger;
 use super::state_machine::Call;
 use super::types::fmi3Status::{self, *};
@@ -223,10 +223,7 @@ pub unsafe extern "C" fn fmi3DoStep(
             let terminate = out_ref(terminateSimulation, "terminateSimulation")?;
             let early = out_ref(earlyReturn, "earlyReturn")?;
             let last = out_ref(lastSuccessfulTime, "lastSuccessfulTime")?;
-            let mut report = StepReport {
-                last_successful_time: 0.0,
-            };
-            let result = i.do_step(currentCommunicationPoint, communicationStepSize, &mut report);
+            let result = i.do_step(currentCommunicationPoint, communicationStepSize);
             // Written on success and on Discard (then with the last good time); an
             // fmi3Error leaves the outputs undefined, as the standard says.
             if result.as_ref().map_or_else(
@@ -236,7 +233,7 @@ pub unsafe extern "C" fn fmi3DoStep(
                 *event = false;
                 *terminate = false;
                 *early = false;
-                *last = report.last_successful_time;
+                *last = i.core.last_successful_time();
             }
             result
         })
@@ -274,12 +271,54 @@ macro_rules! get_set {
     };
 }
 
-get_set!(fmi3GetFloat64, GetFloat64, get_float64, *mut fmi3Float64, *mut f64, slice_mut);
-get_set!(fmi3SetFloat64, SetFloat64, set_float64, *const fmi3Float64, *const f64, slice);
-get_set!(fmi3GetInt32, GetInt32, get_int32, *mut fmi3Int32, *mut i32, slice_mut);
-get_set!(fmi3SetInt32, SetInt32, set_int32, *const fmi3Int32, *const i32, slice);
-get_set!(fmi3GetBoolean, GetBoolean, get_boolean, *mut fmi3Boolean, *mut u8, slice_mut);
-get_set!(fmi3SetBoolean, SetBoolean, set_boolean, *const fmi3Boolean, *const u8, slice);
+get_set!(
+    fmi3GetFloat64,
+    GetFloat64,
+    get_float64,
+    *mut fmi3Float64,
+    *mut f64,
+    slice_mut
+);
+get_set!(
+    fmi3SetFloat64,
+    SetFloat64,
+    set_float64,
+    *const fmi3Float64,
+    *const f64,
+    slice
+);
+get_set!(
+    fmi3GetInt32,
+    GetInt32,
+    get_int32,
+    *mut fmi3Int32,
+    *mut i32,
+    slice_mut
+);
+get_set!(
+    fmi3SetInt32,
+    SetInt32,
+    set_int32,
+    *const fmi3Int32,
+    *const i32,
+    slice
+);
+get_set!(
+    fmi3GetBoolean,
+    GetBoolean,
+    get_boolean,
+    *mut fmi3Boolean,
+    *mut u8,
+    slice_mut
+);
+get_set!(
+    fmi3SetBoolean,
+    SetBoolean,
+    set_boolean,
+    *const fmi3Boolean,
+    *const u8,
+    slice
+);
 
 /// The types this FMU has no variables of: `nValueReferences = 0` is OK, a value
 /// reference is refused naming its variable's real type (or as unknown).

@@ -10,8 +10,8 @@
 
 use std::ptr::null_mut;
 
-use crate::fmi2::categories::Category;
 use crate::fmi2::boundary::text;
+use crate::fmi2::categories::Category;
 
 use super::boundary::guarded;
 use super::exports::*;
@@ -106,11 +106,13 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
 /// # Safety
 /// Common contract; no other argument is read.
 #[no_mangle]
-pub unsafe extern "C" fn fmi3EnterEventMode(
-    instance: fmi3Instance,
-) -> fmi3Status {
+pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::EnterEventMode, |i| i.not_provided("this FMU has no Event Mode (eventModeUsed is refused at instantiation)")) }
+    unsafe {
+        guarded(instance, Call::EnterEventMode, |i| {
+            i.not_provided("this FMU has no Event Mode (eventModeUsed is refused at instantiation)")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -125,7 +127,11 @@ pub unsafe extern "C" fn fmi3GetClock(
     _values: *mut fmi3Clock,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetClock, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::GetClock, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -140,7 +146,11 @@ pub unsafe extern "C" fn fmi3SetClock(
     _values: *const fmi3Clock,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::SetClock, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::SetClock, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared).
@@ -154,7 +164,11 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
     _nDependencies: *mut usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetNumberOfVariableDependencies, |i| i.not_provided("the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared)")) }
+    unsafe {
+        guarded(instance, Call::GetNumberOfVariableDependencies, |i| {
+            i.not_provided("the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared)")
+        })
+    }
 }
 
 /// Not provided: the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared).
@@ -172,7 +186,11 @@ pub unsafe extern "C" fn fmi3GetVariableDependencies(
     _nDependencies: usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetVariableDependencies, |i| i.not_provided("the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared)")) }
+    unsafe {
+        guarded(instance, Call::GetVariableDependencies, |i| {
+            i.not_provided("the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared)")
+        })
+    }
 }
 
 /// Not provided: this FMU declares no providesDirectionalDerivative.
@@ -192,7 +210,11 @@ pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
     _nSensitivity: usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetDirectionalDerivative, |i| i.not_provided("this FMU declares no providesDirectionalDerivative")) }
+    unsafe {
+        guarded(instance, Call::GetDirectionalDerivative, |i| {
+            i.not_provided("this FMU declares no providesDirectionalDerivative")
+        })
+    }
 }
 
 /// Not provided: this FMU declares no providesAdjointDerivatives.
@@ -212,7 +234,11 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
     _nSensitivity: usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetAdjointDerivative, |i| i.not_provided("this FMU declares no providesAdjointDerivatives")) }
+    unsafe {
+        guarded(instance, Call::GetAdjointDerivative, |i| {
+            i.not_provided("this FMU declares no providesAdjointDerivatives")
+        })
+    }
 }
 
 /// Not provided: this FMU has no structural parameters, so no Configuration Mode.
@@ -220,11 +246,13 @@ pub unsafe extern "C" fn fmi3GetAdjointDerivative(
 /// # Safety
 /// Common contract; no other argument is read.
 #[no_mangle]
-pub unsafe extern "C" fn fmi3EnterConfigurationMode(
-    instance: fmi3Instance,
-) -> fmi3Status {
+pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::EnterConfigurationMode, |i| i.not_provided("this FMU has no structural parameters, so no Configuration Mode")) }
+    unsafe {
+        guarded(instance, Call::EnterConfigurationMode, |i| {
+            i.not_provided("this FMU has no structural parameters, so no Configuration Mode")
+        })
+    }
 }
 
 /// Not provided: this FMU has no structural parameters, so no Configuration Mode.
@@ -232,11 +260,13 @@ pub unsafe extern "C" fn fmi3EnterConfigurationMode(
 /// # Safety
 /// Common contract; no other argument is read.
 #[no_mangle]
-pub unsafe extern "C" fn fmi3ExitConfigurationMode(
-    instance: fmi3Instance,
-) -> fmi3Status {
+pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::ExitConfigurationMode, |i| i.not_provided("this FMU has no structural parameters, so no Configuration Mode")) }
+    unsafe {
+        guarded(instance, Call::ExitConfigurationMode, |i| {
+            i.not_provided("this FMU has no structural parameters, so no Configuration Mode")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -252,7 +282,11 @@ pub unsafe extern "C" fn fmi3GetIntervalDecimal(
     _qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetIntervalDecimal, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::GetIntervalDecimal, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -269,7 +303,11 @@ pub unsafe extern "C" fn fmi3GetIntervalFraction(
     _qualifiers: *mut fmi3IntervalQualifier,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetIntervalFraction, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::GetIntervalFraction, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -284,7 +322,11 @@ pub unsafe extern "C" fn fmi3GetShiftDecimal(
     _shifts: *mut fmi3Float64,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetShiftDecimal, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::GetShiftDecimal, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -300,7 +342,11 @@ pub unsafe extern "C" fn fmi3GetShiftFraction(
     _resolutions: *mut fmi3UInt64,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetShiftFraction, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::GetShiftFraction, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -315,7 +361,11 @@ pub unsafe extern "C" fn fmi3SetIntervalDecimal(
     _intervals: *const fmi3Float64,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::SetIntervalDecimal, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::SetIntervalDecimal, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -331,7 +381,11 @@ pub unsafe extern "C" fn fmi3SetIntervalFraction(
     _resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::SetIntervalFraction, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::SetIntervalFraction, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -346,7 +400,11 @@ pub unsafe extern "C" fn fmi3SetShiftDecimal(
     _shifts: *const fmi3Float64,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::SetShiftDecimal, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::SetShiftDecimal, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: this FMU has no clocks.
@@ -362,7 +420,11 @@ pub unsafe extern "C" fn fmi3SetShiftFraction(
     _resolutions: *const fmi3UInt64,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::SetShiftFraction, |i| i.not_provided("this FMU has no clocks")) }
+    unsafe {
+        guarded(instance, Call::SetShiftFraction, |i| {
+            i.not_provided("this FMU has no clocks")
+        })
+    }
 }
 
 /// Not provided: this FMU has no discrete states and no Event Mode.
@@ -370,11 +432,13 @@ pub unsafe extern "C" fn fmi3SetShiftFraction(
 /// # Safety
 /// Common contract; no other argument is read.
 #[no_mangle]
-pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(
-    instance: fmi3Instance,
-) -> fmi3Status {
+pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::EvaluateDiscreteStates, |i| i.not_provided("this FMU has no discrete states and no Event Mode")) }
+    unsafe {
+        guarded(instance, Call::EvaluateDiscreteStates, |i| {
+            i.not_provided("this FMU has no discrete states and no Event Mode")
+        })
+    }
 }
 
 /// Not provided: this FMU has no discrete states and no Event Mode.
@@ -392,7 +456,11 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     _nextEventTime: *mut fmi3Float64,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::UpdateDiscreteStates, |i| i.not_provided("this FMU has no discrete states and no Event Mode")) }
+    unsafe {
+        guarded(instance, Call::UpdateDiscreteStates, |i| {
+            i.not_provided("this FMU has no discrete states and no Event Mode")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -400,11 +468,13 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
 /// # Safety
 /// Common contract; no other argument is read.
 #[no_mangle]
-pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(
-    instance: fmi3Instance,
-) -> fmi3Status {
+pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::EnterContinuousTimeMode, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::EnterContinuousTimeMode, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -419,7 +489,11 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     _terminateSimulation: *mut fmi3Boolean,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::CompletedIntegratorStep, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::CompletedIntegratorStep, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -427,12 +501,13 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
 /// # Safety
 /// Common contract; no other argument is read.
 #[no_mangle]
-pub unsafe extern "C" fn fmi3SetTime(
-    instance: fmi3Instance,
-    _time: fmi3Float64,
-) -> fmi3Status {
+pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::SetTime, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::SetTime, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -446,7 +521,11 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(
     _nContinuousStates: usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::SetContinuousStates, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::SetContinuousStates, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -460,7 +539,11 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     _nContinuousStates: usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetContinuousStateDerivatives, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::GetContinuousStateDerivatives, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -474,7 +557,11 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(
     _nEventIndicators: usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetEventIndicators, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::GetEventIndicators, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -488,7 +575,11 @@ pub unsafe extern "C" fn fmi3GetContinuousStates(
     _nContinuousStates: usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetContinuousStates, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::GetContinuousStates, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -502,7 +593,11 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     _nContinuousStates: usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetNominalsOfContinuousStates, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::GetNominalsOfContinuousStates, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -515,7 +610,11 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     _nEventIndicators: *mut usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetNumberOfEventIndicators, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::GetNumberOfEventIndicators, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
@@ -528,7 +627,11 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
     _nContinuousStates: *mut usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetNumberOfContinuousStates, |i| i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")) }
+    unsafe {
+        guarded(instance, Call::GetNumberOfContinuousStates, |i| {
+            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
+        })
+    }
 }
 
 /// Not provided: this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already.
@@ -536,11 +639,13 @@ pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
 /// # Safety
 /// Common contract; no other argument is read.
 #[no_mangle]
-pub unsafe extern "C" fn fmi3EnterStepMode(
-    instance: fmi3Instance,
-) -> fmi3Status {
+pub unsafe extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::EnterStepMode, |i| i.not_provided("this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already")) }
+    unsafe {
+        guarded(instance, Call::EnterStepMode, |i| {
+            i.not_provided("this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already")
+        })
+    }
 }
 
 /// Not provided: the modelDescription declares maxOutputDerivativeOrder = 0.
@@ -557,7 +662,11 @@ pub unsafe extern "C" fn fmi3GetOutputDerivatives(
     _nValues: usize,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::GetOutputDerivatives, |i| i.not_provided("the modelDescription declares maxOutputDerivativeOrder = 0")) }
+    unsafe {
+        guarded(instance, Call::GetOutputDerivatives, |i| {
+            i.not_provided("the modelDescription declares maxOutputDerivativeOrder = 0")
+        })
+    }
 }
 
 /// Not provided: Scheduled Execution is not supported: this FMU is Co-Simulation only.
@@ -571,7 +680,11 @@ pub unsafe extern "C" fn fmi3ActivateModelPartition(
     _activationTime: fmi3Float64,
 ) -> fmi3Status {
     // SAFETY: common contract; no other argument is read.
-    unsafe { guarded(instance, Call::ActivateModelPartition, |i| i.not_provided("Scheduled Execution is not supported: this FMU is Co-Simulation only")) }
+    unsafe {
+        guarded(instance, Call::ActivateModelPartition, |i| {
+            i.not_provided("Scheduled Execution is not supported: this FMU is Co-Simulation only")
+        })
+    }
 }
 
 // ---- every export against its type of fmi3FunctionTypes.h ------------------------------------

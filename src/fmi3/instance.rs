@@ -1,15 +1,16 @@
 //! One FMI 3.0 Co-Simulation instance, in safe Rust: life cycle, fmi3DoStep and the FMU
-//! state. The numerics and everything an FMU state captures are the same [`Dynamic`] the
-//! FMI 2.0 layer uses (parameters, experiment, inputs, the simulation), so both FMUs run
-//! the very same computation; only the state machine, the logger and the C types differ.
-//! Get/set is in `dispatch.rs`, the state's byte format in `fmu_state.rs`.
+//! state. The instance is what is FMI 3.0's — the logger, the call-order state and the name
+//! (in the logger) — around the same [`Simulation`] core the FMI 2.0 layer uses, which owns
+//! parameters, experiment, inputs and numerics and every rule about them (src/simulation/),
+//! so both FMUs run the very same computation. Get/set is in `dispatch.rs`, the state's
+//! FMI 3.0 identity in `fmu_state.rs`.
 
 use crate::fmi2::categories::Category;
-use crate::fmi2::instance::{sim_failure, Dynamic, Failure, FmiResult};
+use crate::fmi2::instance::{sim_failure, Failure, FmiResult};
 use crate::fmi2::types::fmi2Status::{self, *};
-use crate::simulation::SimError;
-use crate::variables::InputVar;
+use crate::simulation::{SimError, Simulation};
 
+use super::fmu_state::Saved;
 use super::logger::Logger;
 use super::state_machine::MachineState;
 use super::types::{fmi3InstanceEnvironment, fmi3LogMessageCallback};
@@ -20,34 +21,13 @@ pub fn instantiation_token() -> String {
     crate::variables::guid()
 }
 
-/// What fmi3DoStep reports besides its status.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StepReport {
-    pub last_successful_time: f64,
-}
-
 pub struct Instance {
     pub logger: Logger,
     /// Name of the FMI function being executed, for messages logged from inside it.
     pub call: &'static str,
+    /// Where the instance is in the FMI 3.0 Co-Simulation call sequence.
     pub machine: MachineState,
-    pub d: Dynamic,
-}
-
-/// Relative tolerance for comparing communication points and the stop time, as in FMI 2.0
-/// (docs/importers.md, items 3 to 5).
-const TIME_RTOL: f64 = 1e-12;
-
-fn time_close(a: f64, b: f64) -> bool {
-    (a - b).abs() <= TIME_RTOL * a.abs().max(b.abs()).max(1.0)
-}
-
-/// `[min, max]` of the `rtol` parameter in the variable table.
-fn rtol_range() -> (f64, f64) {
-    let v = crate::variables::by_name("rtol");
-    let lo = v.and_then(|v| v.min).unwrap_or(f64::MIN_POSITIVE);
-    let hi = v.and_then(|v| v.max).unwrap_or(1.0);
-    (lo, hi)
+    pub core: Simulation,
 }
 
 /// The arguments of fmi3InstantiateCoSimulation after the C strings are read.
@@ -101,7 +81,7 @@ impl Instance {
             logger,
             call: "fmi3InstantiateCoSimulation",
             machine: MachineState::Instantiated,
-            d: Dynamic::start(),
+            core: Simulation::with_start_values(),
         })
     }
 
@@ -134,51 +114,18 @@ impl Instance {
 
     /// `fmi3EnterInitializationMode`: the experiment (FMI 2.0's fmi2SetupExperiment) and
     /// the step into Initialization Mode in one call. A tolerance overrides the `rtol`
-    /// parameter, clamped into its range with a warning, exactly as in FMI 2.0.
+    /// parameter, clamped into its range with a warning: the core's rule, as in FMI 2.0.
     pub fn enter_initialization_mode(
         &mut self,
         tolerance: Option<f64>,
         start_time: f64,
         stop_time: Option<f64>,
     ) -> FmiResult {
-        if let Some(tol) = tolerance {
-            if !(tol > 0.0 && tol.is_finite()) {
-                return Err(Failure::error(format!(
-                    "tolerance {tol} must be positive and finite"
-                )));
-            }
-        }
-        if !start_time.is_finite() {
-            return Err(Failure::error(format!(
-                "startTime {start_time} is not finite"
-            )));
-        }
-        if let Some(stop) = stop_time {
-            if !(stop.is_finite() && stop >= start_time) {
-                return Err(Failure::error(format!(
-                    "stopTime {stop} must be finite and not before startTime {start_time}"
-                )));
-            }
-        }
-        let mut status = fmi2OK;
-        let tolerance = tolerance.map(|tol| {
-            let (lo, hi) = rtol_range();
-            let clamped = tol.clamp(lo, hi);
-            if clamped != tol {
-                self.log(
-                    fmi2Warning,
-                    Category::StatusWarning,
-                    &format!("tolerance {tol:e} is outside [{lo:e}, {hi:e}]; using {clamped:e}"),
-                );
-                status = fmi2Warning;
-            }
-            clamped
-        });
-        self.d.tolerance = tolerance;
-        self.d.start_time = start_time;
-        self.d.stop_time = stop_time;
-        self.d.last_successful_time = start_time;
-        self.d.sim = None;
+        let warnings = self
+            .core
+            .setup_experiment(tolerance, start_time, stop_time)
+            .map_err(sim_failure)?;
+        let status = self.log_warnings(&warnings);
         self.machine = MachineState::InitializationMode;
         Ok(status)
     }
@@ -186,81 +133,41 @@ impl Instance {
     /// Builds the simulation for good; an invalid parameter is an fmi3Error (and so, by the
     /// FMI 3.0 rule, ends in Terminated: fmi3Reset, correct it, initialize again).
     pub fn exit_initialization_mode(&mut self) -> FmiResult {
-        let sim = self.d.sim()?;
-        let time = sim.time();
-        let warnings = sim.take_warnings();
-        self.d.last_successful_time = time;
+        self.core.initialize().map_err(sim_failure)?;
+        let warnings = self.core.take_warnings();
         self.machine = MachineState::StepMode;
         Ok(self.log_warnings(&warnings))
     }
 
     /// `fmi3DoStep`: from the FMU's time to `current + h`, exactly; inputs held over the
-    /// step (FMI 3.0 has no input derivatives). On a solver failure the result is a
-    /// Discard with the last good time in `report`.
-    pub fn do_step(&mut self, current: f64, h: f64, report: &mut StepReport) -> FmiResult {
-        report.last_successful_time = self.d.last_successful_time;
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(Failure::error(format!(
-                "communicationStepSize {h} must be positive and finite"
-            )));
+    /// step (FMI 3.0 has no input derivatives, so the core's slopes stay 0). On a solver
+    /// failure the result is a Discard; [`Simulation::last_successful_time`] is then the
+    /// last good time, which the export reports.
+    pub fn do_step(&mut self, current: f64, h: f64) -> FmiResult {
+        let t = self.core.time();
+        let stats_before = self.core.stats();
+        let result = self.core.do_step_at(current, h);
+        if let Err(e @ SimError::Argument(_)) = result {
+            // Refused before stepping: nothing changed.
+            return Err(sim_failure(e));
         }
-        if !current.is_finite() {
-            return Err(Failure::error(format!(
-                "currentCommunicationPoint {current} is not finite"
-            )));
-        }
-        let stop_time = self.d.stop_time;
-        let sim = self.d.sim()?;
-        let t = sim.time();
-        if !time_close(current, t) {
-            return Err(Failure::error(format!(
-                "currentCommunicationPoint {current} is not the FMU's time {t}"
-            )));
-        }
-        let t_end = current + h;
-        let step = if current == t { h } else { t_end - t };
-        if let Some(stop) = stop_time {
-            if t_end > stop && !time_close(t_end, stop) {
-                return Err(Failure::error(format!(
-                    "the step from {current} by {h} ends at {t_end}, past stopTime {stop}"
-                )));
-            }
-        }
-        if step.is_nan() || step <= 0.0 {
-            return Err(Failure::error(format!(
-                "the step from the FMU's time {t} to {t_end} is empty"
-            )));
-        }
-        for which in InputVar::ALL {
-            sim.set_input_derivative(which, 0.0);
-        }
-        let stats_before = sim.stats();
-        let result = sim.do_step(step);
-        let Some(sim) = self.d.sim.as_mut() else {
-            return Err(Failure::error("internal: simulation missing after step"));
-        };
-        for which in InputVar::ALL {
-            self.d.inputs[which.index()] = sim.input(which);
-        }
-        let warnings = sim.take_warnings();
-        let stats_after = sim.stats();
-        let time_after = sim.time();
+        let warnings = self.core.take_warnings();
         match result {
             Ok(()) => {
-                self.d.last_successful_time = time_after;
-                report.last_successful_time = time_after;
                 if self.logger.is_enabled(Category::Solver) {
+                    let after = self.core.stats();
                     self.log(
                         fmi2OK,
                         Category::Solver,
                         &format!(
-                            "t = {t} -> {time_after}: {} steps, {} rejected, {} rhs, {} Jacobians, {} LU, {} solves",
-                            stats_after.steps - stats_before.steps,
-                            stats_after.rejected - stats_before.rejected,
-                            stats_after.rhs_evals - stats_before.rhs_evals,
-                            stats_after.jac_evals - stats_before.jac_evals,
-                            stats_after.lu_decomps - stats_before.lu_decomps,
-                            stats_after.solves - stats_before.solves,
+                            "t = {t} -> {}: {} steps, {} rejected, {} rhs, {} Jacobians, {} LU, {} solves",
+                            self.core.time(),
+                            after.steps - stats_before.steps,
+                            after.rejected - stats_before.rejected,
+                            after.rhs_evals - stats_before.rhs_evals,
+                            after.jac_evals - stats_before.jac_evals,
+                            after.lu_decomps - stats_before.lu_decomps,
+                            after.solves - stats_before.solves,
                         ),
                     );
                 }
@@ -268,17 +175,10 @@ impl Instance {
             }
             Err(e) => {
                 self.log_warnings(&warnings);
-                let failure = sim_failure(&e);
-                if let SimError::Solver {
-                    last_successful_time,
-                    ..
-                } = e
-                {
-                    self.d.last_successful_time = last_successful_time;
-                    report.last_successful_time = last_successful_time;
+                if matches!(e, SimError::Solver { .. }) {
                     self.machine = MachineState::StepDiscarded;
                 }
-                Err(failure)
+                Err(sim_failure(e))
             }
         }
     }
@@ -290,24 +190,24 @@ impl Instance {
 
     /// Back to the start values and Instantiated; the logging settings stay.
     pub fn reset(&mut self) -> FmiResult {
-        self.d = Dynamic::start();
         self.machine = MachineState::Instantiated;
+        self.core = Simulation::with_start_values();
         Ok(fmi2OK)
     }
 
-    /// The FMU state: the machine state and the whole [`Dynamic`].
-    pub fn snapshot(&self) -> Snapshot {
-        Snapshot {
+    /// `fmi3GetFMUState`: everything but the identity (name, logger).
+    pub fn snapshot(&self) -> Saved {
+        Saved {
             machine: self.machine,
-            d: self.d.clone(),
+            core: self.core.clone(),
         }
     }
 
     /// `fmi3SetFMUState`: the instance takes over the whole saved state, parameters and
     /// machine state included; a state saved before initialization stays uninitialized.
-    pub fn restore(&mut self, s: &Snapshot) -> FmiResult {
+    pub fn restore(&mut self, s: &Saved) -> FmiResult {
         self.machine = s.machine;
-        self.d = s.d.clone();
+        self.core = s.core.clone();
         Ok(fmi2OK)
     }
 
@@ -315,11 +215,4 @@ impl Instance {
     pub fn not_provided(&self, why: &str) -> FmiResult {
         Err(Failure::error(format!("not provided: {why}")))
     }
-}
-
-/// What an FMI 3.0 FMU state holds.
-#[derive(Clone, Debug)]
-pub struct Snapshot {
-    pub machine: MachineState,
-    pub d: Dynamic,
 }

@@ -1,8 +1,9 @@
 //! The FMI 3.0 Co-Simulation C ABI, beside `fmi2/` in the same library: the second module
-//! with `unsafe`. Knows no physics. It shares with `fmi2/` what is not FMI-version
-//! specific: the instance data and numerics ([`crate::fmi2::instance::Dynamic`]), the
-//! argument helpers and panic text (`fmi2/boundary.rs`), the log categories and their
-//! filter, the serialized payload of FMU states.
+//! with `unsafe`. Knows no physics. Each instance holds the FMI-neutral core
+//! ([`crate::simulation::Simulation`]: parameters, experiment, inputs, numerics, the
+//! FMU-state codec), the same as FMI 2.0's, and shares with `fmi2/` what is not
+//! FMI-version specific: the `Failure`/`FmiResult` of the safe code, the argument helpers
+//! and panic text (`fmi2/boundary.rs`), the log categories and their filter.
 //!
 //! - [`types`]: the C types of fmi3PlatformTypes.h / fmi3FunctionTypes.h, transcribed once;
 //! - [`exports`] (+ [`exports_other`]): the 75 `#[no_mangle]` functions of fmi3Functions.h,
@@ -25,6 +26,7 @@
 //!   return or a request to terminate; `lastSuccessfulTime` is `t + h` (after fmi3Discard
 //!   the last time the solver reached, as fmi2GetRealStatus gives in FMI 2.0).
 //! - **Independent variable** `time` (Float64, value reference after the table's last).
+//!
 //! Everything else — start values, parameters, get before initialization, tolerance
 //! handling, communication-point tolerance, warnings — is the FMI 2.0 FMU's behaviour.
 

@@ -289,11 +289,17 @@ mod tests {
     #[test]
     fn names_follow_the_header_order() {
         assert_eq!(Call::GetVersion.name(), "fmi3GetVersion");
-        assert_eq!(Call::InstantiateCoSimulation.name(), "fmi3InstantiateCoSimulation");
+        assert_eq!(
+            Call::InstantiateCoSimulation.name(),
+            "fmi3InstantiateCoSimulation"
+        );
         assert_eq!(Call::GetFloat64.name(), "fmi3GetFloat64");
         assert_eq!(Call::DeserializeFMUState.name(), "fmi3DeserializeFMUState");
         assert_eq!(Call::DoStep.name(), "fmi3DoStep");
-        assert_eq!(Call::ActivateModelPartition.name(), "fmi3ActivateModelPartition");
+        assert_eq!(
+            Call::ActivateModelPartition.name(),
+            "fmi3ActivateModelPartition"
+        );
     }
 
     #[test]

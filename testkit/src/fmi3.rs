@@ -38,6 +38,9 @@ fn owned(p: *const c_char) -> String {
 }
 
 /// The `fmi3LogMessageCallback` of the tests: records into the `Log` at `env`.
+///
+/// # Safety
+/// `env` is NULL or the address of a live [`Log`]; the strings are NULL or NUL-terminated.
 pub unsafe extern "C" fn record(
     env: fmi3InstanceEnvironment,
     status: fmi3Status,
@@ -107,7 +110,11 @@ impl Fmu3 {
     }
 
     pub fn records(&self) -> Vec<Record> {
-        self.log.records.lock().map(|r| r.clone()).unwrap_or_default()
+        self.log
+            .records
+            .lock()
+            .map(|r| r.clone())
+            .unwrap_or_default()
     }
 
     pub fn messages(&self) -> Vec<String> {
@@ -179,20 +186,35 @@ impl Fmu3 {
     pub fn get_f64(&self, vrs: &[u32]) -> (fmi3Status, Vec<f64>) {
         let mut out = vec![f64::NAN; vrs.len()];
         // SAFETY: both arrays hold vrs.len() elements.
-        let st = unsafe {
-            fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len())
-        };
+        let st =
+            unsafe { fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
         (st, out)
     }
 
     pub fn set_f64(&self, vrs: &[u32], values: &[f64]) -> fmi3Status {
         // SAFETY: the arrays hold as many elements as passed.
-        unsafe { fmi3SetFloat64(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) }
+        unsafe {
+            fmi3SetFloat64(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        }
     }
 
     pub fn set_i32(&self, vrs: &[u32], values: &[i32]) -> fmi3Status {
         // SAFETY: the arrays hold as many elements as passed.
-        unsafe { fmi3SetInt32(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) }
+        unsafe {
+            fmi3SetInt32(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        }
     }
 
     pub fn get_state(&self) -> (fmi3Status, fmi3FMUState) {

@@ -87,7 +87,10 @@ fn every_function_resolves_with_dlsym() {
     // SAFETY: dlopen of our own library; its initializers do nothing but Rust std setup.
     let handle = unsafe { libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
     assert!(!handle.is_null(), "dlopen failed");
-    for name in FMI2_CS_FUNCTION_NAMES.into_iter().chain(FMI3_FUNCTION_NAMES) {
+    for name in FMI2_CS_FUNCTION_NAMES
+        .into_iter()
+        .chain(FMI3_FUNCTION_NAMES)
+    {
         let c = CString::new(name).expect("name");
         // SAFETY: `handle` is a live dlopen handle; `c` is NUL-terminated.
         let sym = unsafe { libc::dlsym(handle, c.as_ptr()) };

@@ -15,7 +15,10 @@ fn refused(f: &Fmu3, status: fmi3Status, message: &str) {
     let r = f.records();
     let last = r.last().expect("a record");
     assert_eq!(last.category, "logStatusError");
-    assert_eq!(last.env, &*f.log as *const Log as usize, "instanceEnvironment passed back");
+    assert_eq!(
+        last.env, &*f.log as *const Log as usize,
+        "instanceEnvironment passed back"
+    );
     // The FMI 3.0 rule: Terminated; Reset recovers.
     assert_eq!(f.do_step(0.0, 0.01).0, fmi3Error);
     assert_eq!(f.reset(), fmi3OK);
@@ -49,7 +52,11 @@ fn null_arrays_are_refused_by_name() {
     let vrs = [vr("U")];
     // SAFETY: NULL values with nValues = 1 is the error under test.
     let st = unsafe { fmi3GetFloat64(f.c, vrs.as_ptr(), 1, null_mut(), 1) };
-    refused(&f, st, "fmi3GetFloat64: argument values[] is NULL but its length is 1");
+    refused(
+        &f,
+        st,
+        "fmi3GetFloat64: argument values[] is NULL but its length is 1",
+    );
     let mut x = [0.0];
     // SAFETY: NULL valueReferences with length 1 is the error under test.
     let st = unsafe { fmi3GetFloat64(f.c, null(), 1, x.as_mut_ptr(), 1) };
@@ -78,14 +85,19 @@ fn unknown_and_wrong_type_value_references_are_refused_by_name() {
     refused(
         &f,
         st,
-        &format!("fmi3GetFloat64: variable n (value reference {}) is Int32, not Float64", vr("n")),
+        &format!(
+            "fmi3GetFloat64: variable n (value reference {}) is Int32, not Float64",
+            vr("n")
+        ),
     );
     let t = time_value_reference();
     let st = f.set_f64(&[t], &[1.0]);
     refused(
         &f,
         st,
-        &format!("fmi3SetFloat64: the independent variable time (value reference {t}) cannot be set"),
+        &format!(
+            "fmi3SetFloat64: the independent variable time (value reference {t}) cannot be set"
+        ),
     );
     let mut x = [0u8; 1];
     // SAFETY: one reference, one value.
@@ -99,13 +111,19 @@ fn unknown_and_wrong_type_value_references_are_refused_by_name() {
     refused(
         &f,
         st,
-        &format!("fmi3SetFloat64: output theta_tip (value reference {}) cannot be set", vr("theta_tip")),
+        &format!(
+            "fmi3SetFloat64: output theta_tip (value reference {}) cannot be set",
+            vr("theta_tip")
+        ),
     );
     let st = f.set_f64(&[vr("U")], &[f64::NAN]);
     refused(
         &f,
         st,
-        &format!("fmi3SetFloat64: value NaN for U (value reference {}) is not finite", vr("U")),
+        &format!(
+            "fmi3SetFloat64: value NaN for U (value reference {}) is not finite",
+            vr("U")
+        ),
     );
 }
 
@@ -118,10 +136,15 @@ fn bad_instantiation_is_null_with_the_reason_logged() {
     ));
     let f = Fmu3::try_new("events", &token(), true, true);
     assert!(f.c.is_null());
-    assert!(f.last_message().contains("eventModeUsed = fmi3True is not supported"));
+    assert!(f
+        .last_message()
+        .contains("eventModeUsed = fmi3True is not supported"));
     let f = Fmu3::try_new(" ", &token(), true, false);
     assert!(f.c.is_null());
-    assert_eq!(f.last_message(), "fmi3InstantiateCoSimulation: instanceName is empty");
+    assert_eq!(
+        f.last_message(),
+        "fmi3InstantiateCoSimulation: instanceName is empty"
+    );
     // loggingOn = false: FMI 3.0 forbids any logMessage call, errors included.
     let f = Fmu3::try_new("quiet", c"{wrong}", false, false);
     assert!(f.c.is_null());

@@ -15,7 +15,12 @@ use trilayer_testkit::fmi3::*;
 
 /// Call `call` on `c` with valid arguments (an FMU state of this instance where one is
 /// needed); None for the functions that take no instance.
-fn invoke(c: fmi3Instance, call: Call, state: fmi3FMUState, bytes: &mut [u8]) -> Option<fmi3Status> {
+fn invoke(
+    c: fmi3Instance,
+    call: Call,
+    state: fmi3FMUState,
+    bytes: &mut [u8],
+) -> Option<fmi3Status> {
     let u = by_name("U").map(|v| v.vr).unwrap_or(0);
     let n = by_name("n").map(|v| v.vr).unwrap_or(0);
     let mut f64s = [0.5f64];
@@ -27,13 +32,18 @@ fn invoke(c: fmi3Instance, call: Call, state: fmi3FMUState, bytes: &mut [u8]) ->
     // passed with it, every output pointer is a live local.
     let status = unsafe {
         match call {
-            Call::GetVersion => { let _ = fmi3GetVersion(); fmi3OK },
+            Call::GetVersion => {
+                let _ = fmi3GetVersion();
+                fmi3OK
+            }
             Call::SetDebugLogging => fmi3SetDebugLogging(c, true, 0, null()),
             Call::InstantiateModelExchange => return None,
             Call::InstantiateCoSimulation => return None,
             Call::InstantiateScheduledExecution => return None,
             Call::FreeInstance => return None,
-            Call::EnterInitializationMode => fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0),
+            Call::EnterInitializationMode => {
+                fmi3EnterInitializationMode(c, false, 0.0, 0.0, false, 0.0)
+            }
             Call::ExitInitializationMode => fmi3ExitInitializationMode(c),
             Call::EnterEventMode => fmi3EnterEventMode(c),
             Call::Terminate => fmi3Terminate(c),
@@ -66,20 +76,47 @@ fn invoke(c: fmi3Instance, call: Call, state: fmi3FMUState, bytes: &mut [u8]) ->
             Call::SetString => fmi3SetString(c, null(), 0, null(), 0),
             Call::SetBinary => fmi3SetBinary(c, null(), 0, null(), null(), 0),
             Call::SetClock => fmi3SetClock(c, null(), 0, null()),
-            Call::GetNumberOfVariableDependencies => fmi3GetNumberOfVariableDependencies(c, 0, &mut size),
-            Call::GetVariableDependencies => fmi3GetVariableDependencies(c, 0, null_mut(), null_mut(), null_mut(), null_mut(), 0),
-            Call::GetFMUState => { let mut s = null_mut(); let st = fmi3GetFMUState(c, &mut s); fmi3FreeFMUState(c, &mut s); st },
+            Call::GetNumberOfVariableDependencies => {
+                fmi3GetNumberOfVariableDependencies(c, 0, &mut size)
+            }
+            Call::GetVariableDependencies => {
+                fmi3GetVariableDependencies(c, 0, null_mut(), null_mut(), null_mut(), null_mut(), 0)
+            }
+            Call::GetFMUState => {
+                let mut s = null_mut();
+                let st = fmi3GetFMUState(c, &mut s);
+                fmi3FreeFMUState(c, &mut s);
+                st
+            }
             Call::SetFMUState => fmi3SetFMUState(c, state),
-            Call::FreeFMUState => { let mut s: fmi3FMUState = null_mut(); fmi3FreeFMUState(c, &mut s) },
+            Call::FreeFMUState => {
+                let mut s: fmi3FMUState = null_mut();
+                fmi3FreeFMUState(c, &mut s)
+            }
             Call::SerializedFMUStateSize => fmi3SerializedFMUStateSize(c, state, &mut size),
-            Call::SerializeFMUState => fmi3SerializeFMUState(c, state, bytes.as_mut_ptr(), bytes.len()),
-            Call::DeserializeFMUState => { let mut s = null_mut(); let st = fmi3DeserializeFMUState(c, bytes.as_ptr(), bytes.len(), &mut s); fmi3FreeFMUState(c, &mut s); st },
-            Call::GetDirectionalDerivative => fmi3GetDirectionalDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0),
-            Call::GetAdjointDerivative => fmi3GetAdjointDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0),
+            Call::SerializeFMUState => {
+                fmi3SerializeFMUState(c, state, bytes.as_mut_ptr(), bytes.len())
+            }
+            Call::DeserializeFMUState => {
+                let mut s = null_mut();
+                let st = fmi3DeserializeFMUState(c, bytes.as_ptr(), bytes.len(), &mut s);
+                fmi3FreeFMUState(c, &mut s);
+                st
+            }
+            Call::GetDirectionalDerivative => {
+                fmi3GetDirectionalDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
+            }
+            Call::GetAdjointDerivative => {
+                fmi3GetAdjointDerivative(c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
+            }
             Call::EnterConfigurationMode => fmi3EnterConfigurationMode(c),
             Call::ExitConfigurationMode => fmi3ExitConfigurationMode(c),
-            Call::GetIntervalDecimal => fmi3GetIntervalDecimal(c, null(), 0, null_mut(), null_mut()),
-            Call::GetIntervalFraction => fmi3GetIntervalFraction(c, null(), 0, null_mut(), null_mut(), null_mut()),
+            Call::GetIntervalDecimal => {
+                fmi3GetIntervalDecimal(c, null(), 0, null_mut(), null_mut())
+            }
+            Call::GetIntervalFraction => {
+                fmi3GetIntervalFraction(c, null(), 0, null_mut(), null_mut(), null_mut())
+            }
             Call::GetShiftDecimal => fmi3GetShiftDecimal(c, null(), 0, null_mut()),
             Call::GetShiftFraction => fmi3GetShiftFraction(c, null(), 0, null_mut(), null_mut()),
             Call::SetIntervalDecimal => fmi3SetIntervalDecimal(c, null(), 0, null()),
@@ -87,20 +124,37 @@ fn invoke(c: fmi3Instance, call: Call, state: fmi3FMUState, bytes: &mut [u8]) ->
             Call::SetShiftDecimal => fmi3SetShiftDecimal(c, null(), 0, null()),
             Call::SetShiftFraction => fmi3SetShiftFraction(c, null(), 0, null(), null()),
             Call::EvaluateDiscreteStates => fmi3EvaluateDiscreteStates(c),
-            Call::UpdateDiscreteStates => { let (mut a, mut b, mut d, mut e, mut f, mut t) = (false, false, false, false, false, 0.0); fmi3UpdateDiscreteStates(c, &mut a, &mut b, &mut d, &mut e, &mut f, &mut t) },
+            Call::UpdateDiscreteStates => {
+                let (mut a, mut b, mut d, mut e, mut f, mut t) =
+                    (false, false, false, false, false, 0.0);
+                fmi3UpdateDiscreteStates(c, &mut a, &mut b, &mut d, &mut e, &mut f, &mut t)
+            }
             Call::EnterContinuousTimeMode => fmi3EnterContinuousTimeMode(c),
-            Call::CompletedIntegratorStep => { let (mut a, mut b) = (false, false); fmi3CompletedIntegratorStep(c, false, &mut a, &mut b) },
+            Call::CompletedIntegratorStep => {
+                let (mut a, mut b) = (false, false);
+                fmi3CompletedIntegratorStep(c, false, &mut a, &mut b)
+            }
             Call::SetTime => fmi3SetTime(c, 0.0),
             Call::SetContinuousStates => fmi3SetContinuousStates(c, null(), 0),
-            Call::GetContinuousStateDerivatives => fmi3GetContinuousStateDerivatives(c, null_mut(), 0),
+            Call::GetContinuousStateDerivatives => {
+                fmi3GetContinuousStateDerivatives(c, null_mut(), 0)
+            }
             Call::GetEventIndicators => fmi3GetEventIndicators(c, null_mut(), 0),
             Call::GetContinuousStates => fmi3GetContinuousStates(c, null_mut(), 0),
-            Call::GetNominalsOfContinuousStates => fmi3GetNominalsOfContinuousStates(c, null_mut(), 0),
+            Call::GetNominalsOfContinuousStates => {
+                fmi3GetNominalsOfContinuousStates(c, null_mut(), 0)
+            }
             Call::GetNumberOfEventIndicators => fmi3GetNumberOfEventIndicators(c, &mut size),
             Call::GetNumberOfContinuousStates => fmi3GetNumberOfContinuousStates(c, &mut size),
             Call::EnterStepMode => fmi3EnterStepMode(c),
-            Call::GetOutputDerivatives => fmi3GetOutputDerivatives(c, null(), 0, null(), null_mut(), 0),
-            Call::DoStep => { let (mut a, mut b, mut d, mut t) = (false, false, false, 0.0); let now = time_of(c); fmi3DoStep(c, now, 0.01, false, &mut a, &mut b, &mut d, &mut t) },
+            Call::GetOutputDerivatives => {
+                fmi3GetOutputDerivatives(c, null(), 0, null(), null_mut(), 0)
+            }
+            Call::DoStep => {
+                let (mut a, mut b, mut d, mut t) = (false, false, false, 0.0);
+                let now = time_of(c);
+                fmi3DoStep(c, now, 0.01, false, &mut a, &mut b, &mut d, &mut t)
+            }
             Call::ActivateModelPartition => fmi3ActivateModelPartition(c, 0, 0.0),
         }
     };
@@ -254,19 +308,33 @@ fn every_function_in_every_state_follows_the_table_and_the_error_rule() {
                 .iter()
                 .any(|m| m.contains("illegal call sequence"));
             let allowed = call.allowed_in(s);
-            assert_eq!(illegal, !allowed, "{} in {s:?}: {:?}", call.name(), f.messages());
+            assert_eq!(
+                illegal,
+                !allowed,
+                "{} in {s:?}: {:?}",
+                call.name(),
+                f.messages()
+            );
             if !allowed {
                 assert_eq!(status, fmi3Error, "{} in {s:?}", call.name());
                 assert_eq!(
                     f.last_message(),
-                    format!("{}: illegal call sequence (state {})", call.name(), s.name())
+                    format!(
+                        "{}: illegal call sequence (state {})",
+                        call.name(),
+                        s.name()
+                    )
                 );
             }
             if status == fmi3Error {
                 // The error rule: Terminated, where DoStep is refused and Reset recovers.
                 let (st, _) = f.do_step(0.0, 0.01);
                 assert_eq!(st, fmi3Error, "{} in {s:?}", call.name());
-                assert!(f.last_message().ends_with("(state Terminated)"), "{}", f.last_message());
+                assert!(
+                    f.last_message().ends_with("(state Terminated)"),
+                    "{}",
+                    f.last_message()
+                );
                 assert_eq!(f.reset(), fmi3OK);
                 f.init();
                 assert_eq!(f.do_step(0.0, 0.01).0, fmi3OK);

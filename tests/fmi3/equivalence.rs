@@ -27,10 +27,7 @@ fn square(t: f64) -> f64 {
 
 fn run_both(s: &Scenario) -> usize {
     let h = 0.01;
-    let (inputs, outputs) = (
-        [vr("U"), vr("F_tip_x"), vr("F_tip_y")],
-        output_vrs(),
-    );
+    let (inputs, outputs) = ([vr("U"), vr("F_tip_x"), vr("F_tip_y")], output_vrs());
     let f2 = Fmu::new(s.name);
     let f3 = Fmu3::new(s.name);
     assert_eq!(f2.setup(Some(1e-6), 0.0, Some(s.stop)), fmi2OK);
@@ -54,7 +51,12 @@ fn run_both(s: &Scenario) -> usize {
         assert_eq!(f3.set_f64(&inputs, &u), fmi3OK);
         let a = f2.do_step(t, h);
         let (b, last) = f3.do_step(t, h);
-        assert!(a == fmi2OK || a == fmi2Warning, "{}: {:?}", s.name, f2.messages());
+        assert!(
+            a == fmi2OK || a == fmi2Warning,
+            "{}: {:?}",
+            s.name,
+            f2.messages()
+        );
         assert_eq!(a as i32, b as i32, "{} step {k}", s.name);
         t += h;
         assert_eq!(last.to_bits(), t.to_bits(), "lastSuccessfulTime = t + h");

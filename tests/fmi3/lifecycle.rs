@@ -24,7 +24,11 @@ fn an_invalid_parameter_ends_in_terminated_and_reset_recovers() {
         "fmi3SetFloat64: illegal call sequence (state Terminated)"
     );
     let (st, l) = f.get_f64(&[vr("L")]);
-    assert_eq!((st, l), (fmi3OK, vec![-1.0]), "values stay readable in Terminated");
+    assert_eq!(
+        (st, l),
+        (fmi3OK, vec![-1.0]),
+        "values stay readable in Terminated"
+    );
     assert_eq!(f.reset(), fmi3OK);
     let (_, l) = f.get_f64(&[vr("L")]);
     let start = trilayer_fmu::variables::by_name("L").and_then(|v| v.start);
@@ -44,7 +48,11 @@ fn time_is_the_independent_variable_and_do_step_reports_t_plus_h() {
     assert_eq!(f.get_f64(&[t]), (fmi3OK, vec![2.75]));
     // Past stopTime: refused, and the error rule applies.
     assert_eq!(f.do_step(2.75, 0.5).0, fmi3Error);
-    assert!(f.last_message().contains("past stopTime 3"), "{}", f.last_message());
+    assert!(
+        f.last_message().contains("past stopTime 3"),
+        "{}",
+        f.last_message()
+    );
     assert_eq!(f.do_step(2.75, 0.25).0, fmi3Error);
 }
 
@@ -61,7 +69,11 @@ fn the_tolerance_of_enter_initialization_mode_overrides_rtol() {
     }
     let a = coarse.get_f64(&[vr("theta_tip")]).1[0];
     let b = fine.get_f64(&[vr("theta_tip")]).1[0];
-    assert_ne!(a.to_bits(), b.to_bits(), "the tolerance reached the integrator");
+    assert_ne!(
+        a.to_bits(),
+        b.to_bits(),
+        "the tolerance reached the integrator"
+    );
     assert!((a - b).abs() < 1e-2 * b.abs(), "{a} vs {b}");
     let clamped = Fmu3::new("clamped");
     assert_eq!(clamped.enter_init(Some(0.5), 0.0, None), fmi3Warning);
@@ -75,28 +87,53 @@ fn other_interface_types_are_refused_with_the_reason() {
     let token = token();
     // SAFETY: strings NUL-terminated; `log` outlives the calls.
     let me = unsafe {
-        fmi3InstantiateModelExchange(c"me".as_ptr(), token.as_ptr(), null(), false, true, env, Some(record))
+        fmi3InstantiateModelExchange(
+            c"me".as_ptr(),
+            token.as_ptr(),
+            null(),
+            false,
+            true,
+            env,
+            Some(record),
+        )
     };
     assert!(me.is_null());
     // SAFETY: as above.
     let se = unsafe {
         fmi3InstantiateScheduledExecution(
-            c"se".as_ptr(), token.as_ptr(), null(), false, true, env, Some(record), None, None, None,
+            c"se".as_ptr(),
+            token.as_ptr(),
+            null(),
+            false,
+            true,
+            env,
+            Some(record),
+            None,
+            None,
+            None,
         )
     };
     assert!(se.is_null());
     let r = log.records.lock().map(|r| r.clone()).unwrap_or_default();
     assert_eq!(r.len(), 2);
-    assert!(r[0].message.starts_with("fmi3InstantiateModelExchange: Model Exchange is not supported"));
-    assert!(r[1].message.starts_with("fmi3InstantiateScheduledExecution: Scheduled Execution is not supported"));
-    assert!(r.iter().all(|x| x.env == env as usize && x.status == fmi3Error));
+    assert!(r[0]
+        .message
+        .starts_with("fmi3InstantiateModelExchange: Model Exchange is not supported"));
+    assert!(r[1]
+        .message
+        .starts_with("fmi3InstantiateScheduledExecution: Scheduled Execution is not supported"));
+    assert!(r
+        .iter()
+        .all(|x| x.env == env as usize && x.status == fmi3Error));
 
     let f = Fmu3::new("cs");
     f.init();
     // SAFETY: a live instance; no array is read.
     let st = unsafe { fmi3EnterEventMode(f.c) };
     assert_eq!(st, fmi3Error);
-    assert!(f.last_message().starts_with("fmi3EnterEventMode: not provided: this FMU has no Event Mode"));
+    assert!(f
+        .last_message()
+        .starts_with("fmi3EnterEventMode: not provided: this FMU has no Event Mode"));
 }
 
 #[test]
@@ -111,5 +148,8 @@ fn logging_off_means_no_log_message_until_set_debug_logging() {
     assert_eq!(unsafe { fmi3SetDebugLogging(f.c, true, 0, null()) }, fmi3OK);
     let (st, _) = f.get_f64(&[99_999]);
     assert_eq!(st, fmi3Error);
-    assert_eq!(f.last_message(), "fmi3GetFloat64: unknown value reference 99999");
+    assert_eq!(
+        f.last_message(),
+        "fmi3GetFloat64: unknown value reference 99999"
+    );
 }

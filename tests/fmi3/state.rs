@@ -53,9 +53,10 @@ fn fmi2_and_fmi3_states_are_refused_by_the_other_fmu_by_name() {
     let (_, b2) = f2.serialize(s2);
     let (_, s3) = f3.get_state();
     let (_, b3) = f3.serialize(s3);
-    // magic, version, token length, "fmi3:" + token, machine state, payload length, checksum
-    let wrapper = 8 + 4 + 4 + 5 + token().as_bytes().len() + 1 + 8 + 8;
-    assert_eq!(b2.len() + wrapper, b3.len(), "the same payload, wrapped");
+    // The core's one format, the same payload and token (the GUID is the instantiation
+    // token): only the magic and the layer's machine-state byte differ.
+    assert_eq!(b2.len(), b3.len(), "the same payload");
+    assert_ne!(b2[..8], b3[..8], "each layer's own magic");
 
     let mut s = std::ptr::null_mut();
     assert_eq!(f3.deserialize(&b2, &mut s), fmi3Error);
@@ -67,11 +68,17 @@ fn fmi2_and_fmi3_states_are_refused_by_the_other_fmu_by_name() {
     assert_eq!(f3.reset(), fmi3OK);
     // An FMI 2.0 state handle is not an FMI 3.0 one either.
     assert_eq!(f3.set_state(s2), fmi3Error);
-    assert!(f3.last_message().contains("is not an FMU state of this FMI 3.0 FMU"));
+    assert!(f3
+        .last_message()
+        .contains("is not an FMU state of this FMI 3.0 FMU"));
 
     let mut t = std::ptr::null_mut();
     assert_eq!(f2.deserialize(&b3, &mut t), fmi2Error);
-    assert!(f2.last_message().contains("bad magic number"), "{}", f2.last_message());
+    assert!(
+        f2.last_message().contains("bad magic number"),
+        "{}",
+        f2.last_message()
+    );
     let (mut s2, mut s3) = (s2, s3);
     assert_eq!(f2.free_state(&mut s2), fmi2OK);
     assert_eq!(f3.reset(), fmi3OK);
@@ -87,9 +94,10 @@ fn a_corrupted_state_is_refused_with_the_reason() {
     bytes[k] ^= 1;
     let mut out = std::ptr::null_mut();
     assert_eq!(f.deserialize(&bytes, &mut out), fmi3Error);
-    assert_eq!(
-        f.last_message(),
-        "fmi3DeserializeFMUState: serialized state refused: checksum mismatch: the bytes were changed or truncated"
+    let m = f.last_message();
+    assert!(
+        m.starts_with("fmi3DeserializeFMUState: serialized state refused: checksum mismatch"),
+        "{m}"
     );
     let mut s = s;
     assert_eq!(f.free_state(&mut s), fmi3OK);

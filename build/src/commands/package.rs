@@ -7,13 +7,14 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use trilayer_fmu::interface::{DEFAULT_EXPERIMENT, VERSION};
 use trilayer_fmu::variables;
 
 use crate::archive::{self, Entry};
-use crate::experiment::{self, DEFAULT_EXPERIMENT, REFERENCE_ENTRY};
+use crate::experiment::{self, REFERENCE_ENTRY};
 use crate::platforms::{build, inspect, Platform};
 use crate::process::{banner, run, target_dir};
-use crate::{docs, fmu_version, model_description, model_description_fmi3, repo_root, venv, write_file};
+use crate::{docs, model_description, model_description_fmi3, repo_root, venv, write_file};
 use crate::{Error, Result, MODEL_IDENTIFIER};
 
 /// Where the FMU is written.
@@ -148,13 +149,13 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
     let html3 = docs::index_html_fmi3(
         &DEFAULT_EXPERIMENT,
         &trilayer_fmu::fmi3::instance::instantiation_token(),
-        fmu_version(),
+        VERSION,
         &docs::platform_rows_fmi3(&folders),
     );
     let html = docs::index_html(
         &DEFAULT_EXPERIMENT,
         &variables::guid(),
-        fmu_version(),
+        VERSION,
         &docs::platform_rows(&folders),
     );
 
@@ -215,7 +216,11 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
 }
 
 /// The zip layout rules and FMPy's validate_fmu (zero problems) for one FMU.
-fn check_and_validate(root: &std::path::Path, python: &std::path::Path, fmu: &std::path::Path) -> Result<()> {
+fn check_and_validate(
+    root: &std::path::Path,
+    python: &std::path::Path,
+    fmu: &std::path::Path,
+) -> Result<()> {
     banner(&format!(
         "checking the zip layout and validating {} with FMPy (fmpy.validate_fmu)",
         fmu.display()
@@ -240,5 +245,10 @@ fn check_and_validate(root: &std::path::Path, python: &std::path::Path, fmu: &st
         .current_dir(root)
         .arg(root.join("build/py/validate.py"))
         .arg(fmu))
-    .map_err(|e| Error::Check(format!("FMPy's validation of {} failed: {e}", fmu.display())))
+    .map_err(|e| {
+        Error::Check(format!(
+            "FMPy's validation of {} failed: {e}",
+            fmu.display()
+        ))
+    })
 }

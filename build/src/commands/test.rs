@@ -169,9 +169,12 @@ fn chromium() -> std::result::Result<PathBuf, String> {
 /// ecospy's engine links Intel TBB (`libtbb.so.12`): Debian's libtbb12, installed with
 /// apt-get when missing and we are root; otherwise the reason it is missing.
 fn libtbb() -> std::result::Result<(), String> {
-    let present = ["/usr/lib/x86_64-linux-gnu/libtbb.so.12", "/usr/lib/libtbb.so.12"]
-        .iter()
-        .any(|p| Path::new(p).is_file());
+    let present = [
+        "/usr/lib/x86_64-linux-gnu/libtbb.so.12",
+        "/usr/lib/libtbb.so.12",
+    ]
+    .iter()
+    .any(|p| Path::new(p).is_file());
     if present {
         return Ok(());
     }
@@ -186,9 +189,8 @@ fn libtbb() -> std::result::Result<(), String> {
     };
     apt(&["install", "-y", "-q", "--no-install-recommends", "libtbb12"])
         .or_else(|_| {
-            apt(&["update", "-q"]).and_then(|()| {
-                apt(&["install", "-y", "-q", "--no-install-recommends", "libtbb12"])
-            })
+            apt(&["update", "-q"])
+                .and_then(|()| apt(&["install", "-y", "-q", "--no-install-recommends", "libtbb12"]))
         })
         .map_err(|e| format!("apt-get install libtbb12 failed: {e}"))
 }

@@ -57,10 +57,9 @@ fn compiler(platform: Platform, fmi: Fmi) -> Option<(&'static str, PathBuf)> {
     match platform {
         Platform::Linux64 => Some(("gcc", dir.join(format!("{stem}-linux64")))),
         Platform::Win64 => Some(("x86_64-w64-mingw32-gcc", dir.join(format!("{stem}.exe")))),
-        Platform::Aarch64Linux => Some((
-            "aarch64-linux-gnu-gcc",
-            dir.join(format!("{stem}-aarch64")),
-        )),
+        Platform::Aarch64Linux => {
+            Some(("aarch64-linux-gnu-gcc", dir.join(format!("{stem}-aarch64"))))
+        }
         Platform::Darwin64 => None,
     }
 }

@@ -169,7 +169,10 @@ pub fn run_drivers(prepared: &Prepared) -> Result<()> {
             t0.elapsed().as_secs_f64()
         );
         // The same library through the FMI 3.0 ABI: the same results, bit for bit.
-        let (a, b) = (driver::experiment_lines(&out), driver::experiment_lines(&out3));
+        let (a, b) = (
+            driver::experiment_lines(&out),
+            driver::experiment_lines(&out3),
+        );
         if let Some((n, x, y)) = driver::first_difference(&a, &b) {
             return Err(Error::Check(format!(
                 "{p}: the FMI 3.0 driver's results differ from the FMI 2.0 driver's at result line {n}:\n    fmi2: {x}\n    fmi3: {y}"
