@@ -109,7 +109,7 @@ fn table() {
     println!("| n | mode | wall ms | real-time factor | µs per do_step | steps | rejected | RHS | Jacobians | LU |");
     println!("|---|---|---|---|---|---|---|---|---|---|");
     let quick = std::env::args().any(|a| a == "quick");
-    for n in [3, 5, 10, 20, 50] {
+    for n in [3, 5, 10, 20, 50, 100] {
         if quick && n != 5 {
             continue;
         }
@@ -233,7 +233,7 @@ fn costs() {
     println!("Cost per call at the state of the default experiment at t = 2.5 s (µs)");
     println!("| n | dim | RHS | Jacobian | factorize | solve | step from parts | measured step |");
     println!("|---|---|---|---|---|---|---|---|");
-    for n in [3, 5, 10, 20, 50] {
+    for n in [3, 5, 10, 20, 50, 100] {
         let params = Params {
             n,
             ..Params::default()

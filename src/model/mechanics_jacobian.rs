@@ -8,54 +8,13 @@
 //!   ∂c_j/∂φ_m = −a_jm c_jm φ̇_m² (j ≠ m),     ∂c_m/∂φ_m = Σ_{k≠m} a_mk c_mk φ̇_k²,
 //!   ∂c_j/∂φ̇_m = 2 a_jm s_jm φ̇_m,             ∂g_j/∂φ_j = L_j (−F_x cos φ_j − F_y sin φ_j).
 //! Right-multiplying by S is a suffix sum over columns; S⁻ᵀ e_m = e_m − e_{m−1}.
+//! Premultiplied by M̂ = SᵀAS (no solves): M̂ ∂θ̈/∂θ = X_θ = −K + SᵀBS with
+//! B = ∂g/∂φ − ∂c/∂φ − D, and M̂ ∂θ̈/∂θ̇ = X_ω = −C − Sᵀ(∂c/∂φ̇)S (K, C the diagonal joint
+//! stiffness and damping); mechanics_block.rs keeps these in generator form for the solver.
 
 use super::mechanics::Chain;
 
 impl Chain {
-    /// The same derivatives premultiplied by M̂ (no solves, O(n²)): with M̂ = SᵀAS,
-    ///   ∂θ̈/∂θ = M̂⁻¹ X_θ,  X_θ = −K + Sᵀ B S,   B = ∂g/∂φ − ∂c/∂φ − D,
-    ///   ∂θ̈/∂θ̇ = M̂⁻¹ X_ω,  X_ω = −C − Sᵀ (∂c/∂φ̇) S,
-    /// and M̂ itself into `mhat`, after `configure` and `acceleration` (for ψ) at the state.
-    /// `SᵀXS` is a two-sided suffix sum.
-    #[allow(clippy::too_many_arguments)]
-    pub fn premultiplied_jacobian(
-        &self,
-        k: &[f64],
-        c: &[f64],
-        f: [f64; 2],
-        xt: &mut [f64],
-        xw: &mut [f64],
-        mhat: &mut [f64],
-    ) {
-        let n = self.n;
-        for j in 0..n {
-            let mut diag_c = 0.0;
-            let mut diag_d = 0.0;
-            for m in 0..n {
-                let (s, cc) = self.sc(j, m);
-                let a = self.a[j * n + m];
-                // M̂ from A(φ) = a_jm cos(φ_j − φ_m) (before the S-sums below).
-                mhat[j * n + m] = a * cc;
-                xw[j * n + m] = -2.0 * a * s * self.phid[m];
-                if m == j {
-                    continue;
-                }
-                diag_c += a * cc * self.phid[m] * self.phid[m];
-                diag_d -= a * s * self.psi[m];
-                xt[j * n + m] = a * cc * self.phid[m] * self.phid[m] - a * s * self.psi[m];
-            }
-            let dg = self.len[j] * (-f[0] * self.cos[j] - f[1] * self.sin[j]);
-            xt[j * n + j] = dg - diag_c - diag_d;
-        }
-        suffix_sums_both(xt, n);
-        suffix_sums_both(xw, n);
-        suffix_sums_both(mhat, n);
-        for j in 0..n {
-            xt[j * n + j] -= k[j];
-            xw[j * n + j] -= c[j];
-        }
-    }
-
     /// After `factor_mass` and `acceleration` at the same state: the blocks
     /// `jt[j·n+m] = ∂θ̈_j/∂θ_m` and `jw[j·n+m] = ∂θ̈_j/∂θ̇_m` for joint torques
     /// τ_j = M_j − k_j (θ_j − θ_j⁰) − c_j θ̇_j (diagonal stiffness `k`, damping `c`)
@@ -150,7 +109,7 @@ impl Chain {
 
 /// `x ← Sᵀ x S` in place for S the lower triangular matrix of ones:
 /// (SᵀXS)_ij = Σ_{k≥i, l≥j} X_kl.
-fn suffix_sums_both(x: &mut [f64], n: usize) {
+pub(super) fn suffix_sums_both(x: &mut [f64], n: usize) {
     if n == 0 {
         return;
     }

@@ -12,8 +12,8 @@
 //!
 //! Files: laws.rs (Table 3 laws), electrical.rs (transmission line, §3), mechanics.rs and
 //! mechanics_jacobian.rs (the chain, §5), system.rs (the ODE, outputs, energies),
-//! system_jacobian.rs (analytic Jacobian, structured W solve), linalg.rs (small kernels),
-//! trig.rs (sin and cos together).
+//! system_jacobian.rs (analytic Jacobian, structured W solve), mechanics_block.rs (the
+//! chain's block of W, O(n)), linalg.rs (small kernels), trig.rs (sin and cos together).
 
 #![forbid(unsafe_code)]
 // Numerical kernels index several arrays with one loop variable: index loops read like
@@ -24,6 +24,7 @@ pub mod electrical;
 pub mod laws;
 pub mod linalg;
 pub mod mechanics;
+mod mechanics_block;
 mod mechanics_jacobian;
 pub mod outputs;
 pub mod params;

@@ -9,6 +9,7 @@
 use super::electrical::Line;
 use super::laws::{ClampEvents, Laws};
 use super::mechanics::Chain;
+use super::mechanics_block::MechanicsBlock;
 use super::outputs::{Constants, Outputs, STATIONS};
 use super::params::{ParamError, Params};
 use crate::solver::{OdeSystem, Tolerances};
@@ -101,11 +102,11 @@ pub struct Actuator {
     pub(super) jmw: Vec<f64>,
     pub(super) je: Vec<f64>,
     pub(super) gjac: Vec<f64>,
-    /// Massive fast path: X_θ, X_ω, M̂ (J_ωθ = M̂⁻¹X_θ, J_ωθ̇ = M̂⁻¹X_ω) and ∂τ/∂Q (diagonal).
-    pub(super) xt: Vec<f64>,
-    pub(super) xw: Vec<f64>,
-    pub(super) mhat: Vec<f64>,
+    /// Massive: the mechanical block of W in generator form (mechanics_block.rs) and
+    /// ∂τ/∂Q (diagonal).
+    pub(super) mech: MechanicsBlock,
     pub(super) dtau: Vec<f64>,
+    /// Massless: the dense n×n block cI − J_θθ and its pivots.
     pub(super) w2: Vec<f64>,
     pub(super) piv2: Vec<usize>,
     pub(super) c_fact: f64,
@@ -167,6 +168,7 @@ impl Actuator {
         let z = vec![0.0; n];
         let nn = vec![0.0; n * n];
         let nmech = if massless { n } else { 2 * n };
+        let mech = MechanicsBlock::new(&chain);
         Ok(Actuator {
             moment_coef: params.alpha * (params.h_s + params.h_p) / (2.0 * seg),
             theta0: params.kappa0 * seg,
@@ -209,9 +211,7 @@ impl Actuator {
             jmw: nn.clone(),
             je: vec![0.0; ENERGIES * (n + nmech)],
             gjac: nn.clone(),
-            xt: nn.clone(),
-            xw: nn.clone(),
-            mhat: nn.clone(),
+            mech,
             dtau: z.clone(),
             w2: nn.clone(),
             piv2: vec![0; n],

@@ -28,10 +28,12 @@
 //!
 //! The mechanical blocks are all M̂⁻¹ times something: J_ωQ = M̂⁻¹ diag(∂τ/∂Q),
 //! J_ωθ = M̂⁻¹X_θ, J_ωω = M̂⁻¹X_ω (mechanics_jacobian.rs). The solver's path never forms
-//! them: `jacobian` keeps ∂τ/∂Q, X_θ, X_ω and M̂ (O(n²), no solves), and step 2 is
-//! multiplied through by M̂:
-//!   (c M̂ − X_ω − X_θ/c) x_ω = M̂ b_ω + diag(∂τ/∂Q) x_Q + X_θ b_θ/c
-//! — an (M̂ + γhC + γ²h²K)-type matrix, the one n×n LU per `factorize`.
+//! them: step 2 is multiplied through by M̂,
+//!   (c M̂ − X_ω − X_θ/c) x_ω = M̂ b_ω + diag(∂τ/∂Q) x_Q + X_θ b_θ/c,
+//! and that matrix, an (M̂ + γhC + γ²h²K)-type one, is kept by `jacobian` as the O(n)
+//! generators of its semiseparable structure, factorized and solved in O(n)
+//! (mechanics_block.rs). With the O(n) RHS, every step costs O(n) (massless: the n×n block
+//! cI − J_θθ is still a dense LU).
 //! `dense_jacobian` forms the explicit blocks by solves (O(n³)) for tests and importers.
 //! Nothing here allocates.
 
@@ -52,10 +54,10 @@ impl Actuator {
             return;
         }
         self.line.prepare_jacobian();
-        self.chain
-            .tip_force_theta_jacobian(self.f_tip, &mut self.gjac);
         let theta = &y[n..2 * n];
         if self.massless {
+            self.chain
+                .tip_force_theta_jacobian(self.f_tip, &mut self.gjac);
             self.jmq.iter_mut().for_each(|v| *v = 0.0);
             for i in 0..n {
                 let d = theta[i] - self.theta0;
@@ -74,15 +76,9 @@ impl Actuator {
                 let d = theta[i] - self.theta0;
                 self.dtau[i] = self.dm[i] - self.dk[i] * d - self.beta * self.dk[i] * omega[i];
             }
-            // O(n²): the blocks premultiplied by M̂ (no solves); see the module doc.
-            self.chain.premultiplied_jacobian(
-                &self.k,
-                &self.c,
-                self.f_tip,
-                &mut self.xt,
-                &mut self.xw,
-                &mut self.mhat,
-            );
+            // O(n): the generators of the M̂-premultiplied blocks; see the module doc.
+            self.mech
+                .snapshot(&self.chain, self.f_tip, &self.k, &self.c);
         }
         self.energy_jacobian(y);
     }
@@ -136,15 +132,26 @@ impl Actuator {
                 je[5 * nc + n + m] = a5;
             }
         } else {
+            // ∂(Σ_j g_j θ̇_j)/∂θ_m = Σ_j σ_max(j,m) θ̇_j with σ_l = Σ_{l'≥l} L_l'(−F_x cos φ_l' −
+            // F_y sin φ_l') (`tip_force_theta_jacobian`): σ_m Σ_{j≤m} θ̇_j + Σ_{j>m} σ_j θ̇_j,
+            // the second sum into ew (O(n), no n×n matrix).
+            let chain = &self.chain;
+            let f = self.f_tip;
+            // σ_m into esum, Σ_{j>m} σ_j θ̇_j into ew.
+            let (mut sigma, mut tail) = (0.0, 0.0);
+            for m in (0..n).rev() {
+                self.ew[m] = tail;
+                sigma += chain.len[m] * (-f[0] * chain.cos[m] - f[1] * chain.sin[m]);
+                self.esum[m] = sigma;
+                tail += sigma * self.rate[m];
+            }
+            let mut head = 0.0;
             for m in 0..n {
+                head += self.rate[m];
                 let w = self.rate[m];
-                let mut a4 = 0.0;
-                for j in 0..n {
-                    a4 += self.gjac[j * n + m] * self.rate[j];
-                }
                 je[3 * nc + m] = self.dm[m] * w;
                 je[3 * nc + 2 * n + m] = self.m_act[m];
-                je[4 * nc + n + m] = a4;
+                je[4 * nc + n + m] = self.esum[m] * head + self.ew[m];
                 je[4 * nc + 2 * n + m] = self.g_tip[m];
                 je[5 * nc + m] = self.beta * self.dk[m] * w * w;
                 je[5 * nc + 2 * n + m] = 2.0 * self.c[m] * w;
@@ -160,28 +167,21 @@ impl Actuator {
         if !self.jac_ok || !self.line.factor_shifted(c) {
             return false;
         }
+        if !self.massless {
+            // M̂ (cI − J_ωω − J_ωθ/c) = c M̂ − X_ω − X_θ/c, in generator form.
+            if !self.mech.factor(c) {
+                return false;
+            }
+            self.c_fact = c;
+            return true;
+        }
         let nn = n * n;
         let w2 = &mut self.w2[..nn];
-        if self.massless {
-            for (w, j) in w2.iter_mut().zip(&self.jmt[..nn]) {
-                *w = -j;
-            }
-        } else {
-            // M̂ (cI − J_ωω − J_ωθ/c) = c M̂ − X_ω − X_θ/c.
-            let inv_c = 1.0 / c;
-            for (((w, m), xw), xt) in w2
-                .iter_mut()
-                .zip(&self.mhat[..nn])
-                .zip(&self.xw[..nn])
-                .zip(&self.xt[..nn])
-            {
-                *w = c * m - xw - xt * inv_c;
-            }
+        for (w, j) in w2.iter_mut().zip(&self.jmt[..nn]) {
+            *w = -j;
         }
-        if self.massless {
-            for i in 0..n {
-                w2[i * n + i] += c;
-            }
+        for i in 0..n {
+            w2[i * n + i] += c;
         }
         if !lu_factor(&mut self.w2, &mut self.piv2, n) {
             return false;
@@ -203,29 +203,19 @@ impl Actuator {
                 // J_θQ is diagonal (each rate depends on its own cell only).
                 self.col[i] = b[n + i] + self.jmq[i * n + i] * self.x[i];
             }
-        } else {
-            // M̂ times (b_ω + J_ωQ x_Q + J_ωθ b_θ/c) = M̂ b_ω + ∂τ/∂Q x_Q + X_θ b_θ/c.
-            // b_θ/c goes to x[n..2n] (overwritten by x_θ below).
-            let (xq, rest) = self.x.split_at_mut(n);
-            let bt = &mut rest[..n];
-            for (v, bv) in bt.iter_mut().zip(&b[n..2 * n]) {
-                *v = bv / c;
-            }
-            let bw = &b[2 * n..3 * n];
-            for i in 0..n {
-                let row = i * n..(i + 1) * n;
-                self.col[i] = self.dtau[i] * xq[i]
-                    + dot(&self.mhat[row.clone()], bw)
-                    + dot(&self.xt[row], bt);
-            }
-        }
-        lu_solve(&self.w2, &self.piv2, n, &mut self.col);
-        if self.massless {
+            lu_solve(&self.w2, &self.piv2, n, &mut self.col);
             self.x[n..2 * n].copy_from_slice(&self.col);
         } else {
+            // M̂ (b_ω + J_ωQ x_Q + J_ωθ b_θ/c) = ∂τ/∂Q x_Q + M̂ b_ω + X_θ b_θ/c, solved for
+            // x_ω; b_θ/c goes to col2.
             for i in 0..n {
-                self.x[n + i] = (b[n + i] + self.col[i]) / c;
-                self.x[2 * n + i] = self.col[i];
+                self.col[i] = self.dtau[i] * self.x[i];
+                self.col2[i] = b[n + i] / c;
+            }
+            self.mech
+                .solve(&self.col, &b[2 * n..3 * n], &self.col2, &mut self.x[2 * n..3 * n]);
+            for i in 0..n {
+                self.x[n + i] = (b[n + i] + self.x[2 * n + i]) / c;
             }
         }
         // 3. Energies: pure quadratures, substitution.
@@ -288,6 +278,14 @@ impl Actuator {
         dfdt[e + 4] = r4;
         dfdt[e + 5] = r5;
         dfdt[e + 6] = du * s_mod;
+    }
+
+    /// How many factorizations of the mechanical block fell back from the O(n) structured
+    /// LU to the dense one with partial pivoting (a pivot not positive: the symmetric part
+    /// of the block not positive definite, see mechanics_block.rs). 0 on the default
+    /// experiment; a diagnostic for tests and benches.
+    pub fn dense_fallbacks(&self) -> u64 {
+        self.mech.dense_fallbacks()
     }
 
     /// The full analytic Jacobian ∂f/∂y at (t, y) as a dense matrix (tests and Rust users

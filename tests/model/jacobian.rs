@@ -146,7 +146,16 @@ fn time_derivative_matches_finite_differences_in_t() {
 #[test]
 fn structured_solve_matches_a_dense_lu() {
     let mut rng = Rng(777);
-    for p in variants() {
+    let mut all = variants();
+    for n in [20, 50, 100] {
+        all.push(Params {
+            n,
+            kappa0: 40.0,
+            ..Params::default()
+        });
+    }
+    let (mut fallbacks, mut factorizations) = (0, 0);
+    for p in all {
         let mut a = Actuator::new(p.clone()).unwrap();
         a.set_input(input());
         let y = random_state(&mut a, &mut rng);
@@ -179,7 +188,18 @@ fn structured_solve_matches_a_dense_lu() {
                 );
             }
         }
+        if !p.massless {
+            fallbacks += a.dense_fallbacks();
+            factorizations += 3;
+        }
     }
+    // Both factorizations of the mechanical block were checked above: the O(n) structured
+    // LU for most, the dense fallback (a pivot not positive: these random rates of up to
+    // 20 rad/s per joint with c = 1e2) for some.
+    assert!(
+        fallbacks > 0 && 2 * fallbacks < factorizations,
+        "{fallbacks} fallbacks of {factorizations}"
+    );
 }
 
 #[test]
@@ -194,4 +214,35 @@ fn factorize_refuses_non_finite_matrices() {
     y[5] = f64::NAN;
     a.jacobian(0.0, &y);
     assert!(!a.factorize(1e3));
+}
+
+/// The O(n) structured LU of the mechanical block is what the solver uses on a real run:
+/// the default experiment (±1.1 V square wave, 20 s) at n = 5 and 50 never needs the dense
+/// fallback (the fallback exists for states like the random ones above: rates of 20 rad/s
+/// with step sizes of 10 ms).
+#[test]
+fn the_default_experiment_takes_the_structured_factorization() {
+    use trilayer_fmu::solver::Rodas4;
+    for n in [5, 50] {
+        let mut a = Actuator::new(Params {
+            n,
+            ..Params::default()
+        })
+        .unwrap();
+        let mut y = vec![0.0; a.dim()];
+        a.initial_state(&mut y);
+        let mut s = Rodas4::new(a.dim(), a.tolerances(1e-6));
+        s.reset(0.0, &y);
+        for k in 0..4 {
+            a.set_input(Input {
+                t0: 5.0 * k as f64,
+                u: if k % 2 == 0 { 1.1 } else { -1.1 },
+                ..Default::default()
+            });
+            s.notify_discontinuity();
+            s.advance_to(&mut a, 5.0 * (k + 1) as f64, 100_000).unwrap();
+        }
+        assert!(s.stats().lu_decomps > 1000, "n = {n}: {:?}", s.stats());
+        assert_eq!(a.dense_fallbacks(), 0, "n = {n}");
+    }
 }

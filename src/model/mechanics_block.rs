@@ -1,0 +1,366 @@
+//! The mechanical block of the Rosenbrock iteration matrix in generator form: stored,
+//! factorized and solved in O(n), from the same semiseparable structure of the inertia
+//! coefficients as `Chain::factor_mass`.
+//!
+//! The Schur complement of system_jacobian.rs, multiplied through by M̂ (θ coordinates),
+//! is, with B = ∂g/∂φ − ∂c/∂φ − D and ∂c/∂φ̇ of mechanics_jacobian.rs,
+//!
+//! ```text
+//!   W₂ = c M̂ − X_ω − X_θ/c = Sᵀ P S + Δ,   P = c A + ∂c/∂φ̇ − B/c,   Δ = diag(c_j + k_j/c).
+//! ```
+//!
+//! Every off-diagonal entry of A, ∂c/∂φ̇ and B is a_jm e_j·X_m for a 2-vector X_m of
+//! column m alone (e_j = (cos φ_j, sin φ_j), e⊥_j = (−sin φ_j, cos φ_j),
+//! cos(φ_j − φ_m) = e_j·e_m, sin(φ_j − φ_m) = e_j·e⊥_m):
+//!
+//! ```text
+//!   A: X_m = e_m,   ∂c/∂φ̇: X_m = 2 φ̇_m e⊥_m,   B: X_m = R'_m = φ̇_m² e_m − ψ_m e⊥_m,
+//!   P_jm = a_jm e_j·R_m,   R_m = (c − φ̇_m²/c) e_m + (2 φ̇_m + ψ_m/c) e⊥_m,
+//! ```
+//!
+//! and a_jm = w_j L_m below the diagonal, L_j w_m above it (mechanics.rs), so
+//!
+//! ```text
+//!   P_jm = (w_j e_j)·(L_m R_m) = p_j·q_m  (j > m),    P_jm = (L_j e_j)·(w_m R_m) = g_j·h_m  (j < m):
+//! ```
+//!
+//! a quasiseparable matrix of rank 2 (nonsymmetric: Coriolis and ψ terms). With z = S x
+//! (the θ̇ correction in φ), W₂ x = b becomes (P + T) z = S⁻ᵀ b with the tridiagonal
+//! T = S⁻ᵀ Δ S⁻¹: T_jj = Δ_j + Δ_{j+1}, T_{j,j±1} = −Δ_{max(j, j±1)}. Its LU factors have
+//! the same form: L_jk = p_j·λ_k for j − k ≥ 2 and L_{j,j−1} = l_j; U_kj = μ_k·h_j for
+//! j − k ≥ 2 and U_{j−1,j} = u_j; with Γ_j = Σ_{k<j−1} δ_k λ_k μ_kᵀ (2 × 2),
+//!
+//! ```text
+//!   l_j = (p_j·δλ_{j−1} − Δ_j)/δ_{j−1},   u_j = (δμ_{j−1}·h_j − Δ_j)/δ_{j−1},
+//!   δλ_j = q_j − Γ_j h_j − u_j δλ_{j−1},  δμ_j = g_j − Γ_jᵀ p_j − l_j δμ_{j−1},
+//!   δ_j = P_jj + T_jj − p_j·Γ_j h_j − l_j δ_{j−1} u_j
+//! ```
+//!
+//! (the tridiagonal couples neighbours only: it enters through l_j, u_j and never Γ).
+//! No pivoting: the pivots are positive whenever the symmetric part of W₂ is positive
+//! definite, i.e. while c M̂ + C + K/c outweighs the velocity and tip-load terms, which
+//! covers every step of the default experiment at every n. A pivot that is not positive
+//! sends the factorization to the dense LU with partial pivoting of the assembled W₂
+//! (O(n³), the same matrix), counted in `dense_fallbacks`.
+
+use super::linalg::{lu_factor, lu_solve};
+use super::mechanics::Chain;
+use super::mechanics_jacobian::suffix_sums_both;
+
+/// The generators of the mechanical block at a Jacobian point, its factors for one c,
+/// and the solve's workspace. Nothing here allocates after `new`.
+#[derive(Clone, Debug)]
+pub struct MechanicsBlock {
+    n: usize,
+    /// Chain constants: L_j, w_j and a_jj.
+    len: Vec<f64>,
+    w: Vec<f64>,
+    a_diag: Vec<f64>,
+    // --- the Jacobian point (`snapshot`) ---
+    e: Vec<[f64; 2]>,
+    phid: Vec<f64>,
+    psi: Vec<f64>,
+    /// R'_m (column generators of B) and the diagonal B_jj.
+    rb: Vec<[f64; 2]>,
+    b_diag: Vec<f64>,
+    /// Joint stiffness k_j and damping c_j.
+    k: Vec<f64>,
+    damp: Vec<f64>,
+    // --- the factorization for `c` ---
+    c: f64,
+    /// δ_j, and λ_j, μ_j, l_j, u_j of the module doc; h_j (p_j is w_j e_j).
+    piv: Vec<f64>,
+    lam: Vec<[f64; 2]>,
+    mu: Vec<[f64; 2]>,
+    l_sub: Vec<f64>,
+    u_sup: Vec<f64>,
+    h: Vec<[f64; 2]>,
+    /// Δ_j = c_j + k_j/c.
+    delta: Vec<f64>,
+    /// The dense W₂ (θ, row-major) and its pivots, in use when the structured
+    /// factorization failed (`use_dense`).
+    dense: Vec<f64>,
+    dense_piv: Vec<usize>,
+    use_dense: bool,
+    dense_fallbacks: u64,
+    // --- solve workspace ---
+    u1: Vec<f64>,
+    u2: Vec<f64>,
+    v: Vec<f64>,
+}
+
+impl MechanicsBlock {
+    pub fn new(chain: &Chain) -> MechanicsBlock {
+        let n = chain.n;
+        let z = vec![0.0; n];
+        let z2 = vec![[0.0; 2]; n];
+        MechanicsBlock {
+            n,
+            len: chain.len.clone(),
+            w: chain.w.clone(),
+            a_diag: (0..n).map(|j| chain.a[j * n + j]).collect(),
+            e: z2.clone(),
+            phid: z.clone(),
+            psi: z.clone(),
+            rb: z2.clone(),
+            b_diag: z.clone(),
+            k: z.clone(),
+            damp: z.clone(),
+            c: f64::NAN,
+            piv: z.clone(),
+            lam: z2.clone(),
+            mu: z2.clone(),
+            l_sub: z.clone(),
+            u_sup: z.clone(),
+            h: z2,
+            delta: z.clone(),
+            dense: vec![0.0; n * n],
+            dense_piv: vec![0; n],
+            use_dense: false,
+            dense_fallbacks: 0,
+            u1: z.clone(),
+            u2: z.clone(),
+            v: z,
+        }
+    }
+
+    /// How many factorizations went to the dense LU (a pivot of the structured one not
+    /// positive).
+    pub fn dense_fallbacks(&self) -> u64 {
+        self.dense_fallbacks
+    }
+
+    /// `out_j ← e_j·Σ_{m≠j} a_jm X_m = w_j e_j·Σ_{m<j} L_m X_m + L_j e_j·Σ_{m>j} w_m X_m`
+    /// (one sweep each way).
+    fn off_diagonal_apply(&self, x: impl Fn(usize) -> [f64; 2], out: &mut [f64]) {
+        let n = self.n;
+        let (mut sx, mut sy) = (0.0, 0.0);
+        for j in (0..n).rev() {
+            let e = self.e[j];
+            out[j] = self.len[j] * (e[0] * sx + e[1] * sy);
+            let xj = x(j);
+            sx += self.w[j] * xj[0];
+            sy += self.w[j] * xj[1];
+        }
+        let (mut px, mut py) = (0.0, 0.0);
+        for j in 0..n {
+            let e = self.e[j];
+            out[j] += self.w[j] * (e[0] * px + e[1] * py);
+            let xj = x(j);
+            px += self.len[j] * xj[0];
+            py += self.len[j] * xj[1];
+        }
+    }
+
+    /// Keep the generators at the Jacobian point: after `configure` and `acceleration` (for
+    /// ψ) of `chain` there, with tip force `f`, joint stiffness `k` and damping `damp`.
+    pub fn snapshot(&mut self, chain: &Chain, f: [f64; 2], k: &[f64], damp: &[f64]) {
+        let n = self.n;
+        for j in 0..n {
+            let (c, s) = (chain.cos[j], chain.sin[j]);
+            let (v, a) = (chain.phid[j], chain.psi[j]);
+            self.e[j] = [c, s];
+            self.phid[j] = v;
+            self.psi[j] = a;
+            // φ̇² e − ψ e⊥.
+            self.rb[j] = [v * v * c + a * s, v * v * s - a * c];
+        }
+        self.k.copy_from_slice(&k[..n]);
+        self.damp.copy_from_slice(&damp[..n]);
+        // B_jj = ∂g_j/∂φ_j − Σ_{m≠j} a_jm e_j·R'_m (the diagonals of ∂c/∂φ and D).
+        let mut off = std::mem::take(&mut self.b_diag);
+        self.off_diagonal_apply(|m| self.rb[m], &mut off);
+        for j in 0..n {
+            let dg = self.len[j] * (-f[0] * self.e[j][0] - f[1] * self.e[j][1]);
+            off[j] = dg - off[j];
+        }
+        self.b_diag = off;
+    }
+
+    /// R_m for the shift c: (c − φ̇²/c) e + (2 φ̇ + ψ/c) e⊥.
+    #[inline]
+    fn r_col(&self, m: usize, c: f64, inv_c: f64) -> [f64; 2] {
+        let v = self.phid[m];
+        let al = c - v * v * inv_c;
+        let be = 2.0 * v + self.psi[m] * inv_c;
+        let [ec, es] = self.e[m];
+        [al * ec - be * es, al * es + be * ec]
+    }
+
+    /// Factorize W₂ = c M̂ − X_ω − X_θ/c (after `snapshot`); `false` only if even the dense
+    /// LU finds it singular.
+    pub fn factor(&mut self, c: f64) -> bool {
+        let n = self.n;
+        let inv_c = 1.0 / c;
+        self.c = c;
+        for j in 0..n {
+            self.delta[j] = self.damp[j] + self.k[j] * inv_c;
+        }
+        // Γ = Σ_{k<j−1} δ_k λ_k μ_kᵀ, row-major 2 × 2.
+        let mut gam = [0.0; 4];
+        let (mut dl_prev, mut dm_prev, mut d_prev) = ([0.0; 2], [0.0; 2], 1.0);
+        let mut ok = true;
+        for j in 0..n {
+            let r = self.r_col(j, c, inv_c);
+            let [ec, es] = self.e[j];
+            let p = [self.w[j] * ec, self.w[j] * es];
+            let g = [self.len[j] * ec, self.len[j] * es];
+            let q = [self.len[j] * r[0], self.len[j] * r[1]];
+            let h = [self.w[j] * r[0], self.w[j] * r[1]];
+            let tjj = self.delta[j] + if j + 1 < n { self.delta[j + 1] } else { 0.0 };
+            let pjj = c * self.a_diag[j] - self.b_diag[j] * inv_c + tjj;
+            let (l, u) = if j > 0 {
+                let dj = self.delta[j];
+                (
+                    (p[0] * dl_prev[0] + p[1] * dl_prev[1] - dj) / d_prev,
+                    (dm_prev[0] * h[0] + dm_prev[1] * h[1] - dj) / d_prev,
+                )
+            } else {
+                (0.0, 0.0)
+            };
+            let gh = [gam[0] * h[0] + gam[1] * h[1], gam[2] * h[0] + gam[3] * h[1]];
+            let gtp = [gam[0] * p[0] + gam[2] * p[1], gam[1] * p[0] + gam[3] * p[1]];
+            let dl = [q[0] - gh[0] - u * dl_prev[0], q[1] - gh[1] - u * dl_prev[1]];
+            let dm = [g[0] - gtp[0] - l * dm_prev[0], g[1] - gtp[1] - l * dm_prev[1]];
+            let d = pjj - (p[0] * gh[0] + p[1] * gh[1]) - l * d_prev * u;
+            if !(d > 0.0) || !d.is_finite() {
+                ok = false;
+                break;
+            }
+            if j > 0 {
+                // Γ_{j+1} = Γ_j + δ_{j−1} λ_{j−1} μ_{j−1}ᵀ.
+                let s = 1.0 / d_prev;
+                gam[0] += dl_prev[0] * dm_prev[0] * s;
+                gam[1] += dl_prev[0] * dm_prev[1] * s;
+                gam[2] += dl_prev[1] * dm_prev[0] * s;
+                gam[3] += dl_prev[1] * dm_prev[1] * s;
+            }
+            let inv_d = 1.0 / d;
+            self.piv[j] = d;
+            self.lam[j] = [dl[0] * inv_d, dl[1] * inv_d];
+            self.mu[j] = [dm[0] * inv_d, dm[1] * inv_d];
+            self.l_sub[j] = l;
+            self.u_sup[j] = u;
+            self.h[j] = h;
+            (dl_prev, dm_prev, d_prev) = (dl, dm, d);
+        }
+        self.use_dense = !ok;
+        if ok {
+            return true;
+        }
+        self.dense_fallbacks += 1;
+        self.factor_dense(c)
+    }
+
+    /// The dense W₂ = Sᵀ P S + Δ, LU with partial pivoting (O(n³)).
+    fn factor_dense(&mut self, c: f64) -> bool {
+        let n = self.n;
+        let inv_c = 1.0 / c;
+        let mut wm = std::mem::take(&mut self.dense);
+        for j in 0..n {
+            for m in 0..n {
+                wm[j * n + m] = if m == j {
+                    c * self.a_diag[j] - self.b_diag[j] * inv_c
+                } else {
+                    let a = if m < j {
+                        self.w[j] * self.len[m]
+                    } else {
+                        self.len[j] * self.w[m]
+                    };
+                    let r = self.r_col(m, c, inv_c);
+                    a * (self.e[j][0] * r[0] + self.e[j][1] * r[1])
+                };
+            }
+        }
+        suffix_sums_both(&mut wm, n);
+        for j in 0..n {
+            wm[j * n + j] += self.delta[j];
+        }
+        let ok = lu_factor(&mut wm, &mut self.dense_piv, n);
+        self.dense = wm;
+        ok
+    }
+
+    /// `x_ω ← W₂⁻¹ [s + M̂ b_ω + X_θ b_θc]` for the factorization of `factor`, with the
+    /// diagonal part `s` (∂τ/∂Q x_Q) and b_θc = b_θ/c: the M̂-premultiplied θ̇ rows of the
+    /// substitution in system_jacobian.rs. O(n) (O(n²) after a dense fallback).
+    pub fn solve(&mut self, s: &[f64], b_omega: &[f64], b_theta_c: &[f64], x_omega: &mut [f64]) {
+        let n = self.n;
+        // u1 = S b_ω, u2 = S b_θc (φ), then v = A u1 + B u2.
+        let (mut a1, mut a2) = (0.0, 0.0);
+        for j in 0..n {
+            a1 += b_omega[j];
+            a2 += b_theta_c[j];
+            self.u1[j] = a1;
+            self.u2[j] = a2;
+        }
+        let mut v = std::mem::take(&mut self.v);
+        self.off_diagonal_apply(
+            |m| {
+                let (e, r) = (self.e[m], self.rb[m]);
+                [
+                    e[0] * self.u1[m] + r[0] * self.u2[m],
+                    e[1] * self.u1[m] + r[1] * self.u2[m],
+                ]
+            },
+            &mut v,
+        );
+        for j in 0..n {
+            v[j] += self.a_diag[j] * self.u1[j] + self.b_diag[j] * self.u2[j];
+        }
+        // The θ-diagonal part d = s − K b_θc, into u1.
+        for j in 0..n {
+            self.u1[j] = s[j] - self.k[j] * b_theta_c[j];
+        }
+        if self.use_dense {
+            // Right-hand side in θ: Sᵀ v + d.
+            let mut acc = 0.0;
+            for j in (0..n).rev() {
+                acc += v[j];
+                x_omega[j] = acc + self.u1[j];
+            }
+            lu_solve(&self.dense, &self.dense_piv, n, x_omega);
+            self.v = v;
+            return;
+        }
+        // Right-hand side in φ: v + S⁻ᵀ d.
+        for j in 0..n {
+            let next = if j + 1 < n { self.u1[j + 1] } else { 0.0 };
+            v[j] += self.u1[j] - next;
+        }
+        // L y = r: y_j = r_j − p_j·η − l_j y_{j−1}, η = Σ_{k<j−1} λ_k y_k.
+        let (mut ex, mut ey) = (0.0, 0.0);
+        let mut y_prev = 0.0;
+        for j in 0..n {
+            let [ec, es] = self.e[j];
+            let yj = v[j] - self.w[j] * (ec * ex + es * ey) - self.l_sub[j] * y_prev;
+            if j > 0 {
+                let lp = self.lam[j - 1];
+                ex += lp[0] * y_prev;
+                ey += lp[1] * y_prev;
+            }
+            v[j] = yj;
+            y_prev = yj;
+        }
+        // U z = δ⁻¹ y: z_j = (y_j − δμ_j·ζ)/δ_j − u_{j+1} z_{j+1}, ζ = Σ_{m>j+1} h_m z_m.
+        let (mut zx, mut zy) = (0.0, 0.0);
+        let mut z_next = 0.0;
+        for j in (0..n).rev() {
+            let (mu, u_next) = (self.mu[j], if j + 1 < n { self.u_sup[j + 1] } else { 0.0 });
+            let zj = v[j] / self.piv[j] - (mu[0] * zx + mu[1] * zy) - u_next * z_next;
+            if j + 1 < n {
+                let h = self.h[j + 1];
+                zx += h[0] * z_next;
+                zy += h[1] * z_next;
+            }
+            v[j] = zj;
+            z_next = zj;
+        }
+        // x = S⁻¹ z.
+        x_omega[0] = v[0];
+        for j in 1..n {
+            x_omega[j] = v[j] - v[j - 1];
+        }
+        self.v = v;
+    }
+}
