@@ -273,9 +273,14 @@ impl Actuator {
     /// - Q_i: C_cell(0)·1.5 V, the charge of a cell at the edge of the fitted range;
     /// - θ_i: 0.01 rad (`atol = rtol/100` on the angles, which kept the global error within rtol
     ///   in the method comparison of `src/solver/rodas4.rs`);
-    /// - θ̇_i: 0.01 rad · ω₁, but never below 1e-10 rad/s: θ̈ carries ≈ 1e-11 rad/s² of
+    /// - θ̇_i: 0.01 rad · ω₁, but never below 1e-13 rad/s: θ̈ carries ≈ 1e-11 rad/s² of
     ///   rounding noise near equilibrium (inertia 1e-13 kg·m² against moments 1e-8 N·m), and
-    ///   a tighter atol stalls step control (seen in an independent scipy run of this model);
+    ///   an atol at that noise stalls step control (seen in an independent scipy run of this
+    ///   model); Rodas4's error estimate sees the noise times the step (≈ 1e-14 rad/s at the
+    ///   1 ms steps of an rtol 1e-12 run). With ω₁ ≈ 66 rad/s the floor bites below rtol
+    ///   ≈ 1.5e-13. A floor of 1e-10 rad/s bit below 1.5e-10, so the rtol 1e-10 run and the
+    ///   1e-12 reference of the work-precision table (src/solver/rodas4.rs) shared one θ̇
+    ///   atol, and E_kin missed rtol there (2.7e-10; 7.5e-11 with 1e-13);
     /// - W_in, W_joule, E_el: n·C_cell(0)·(1.5 V)² (≈ 8e-4 J by default);
     /// - W_act, W_ext, W_damp, W_mod: EI(0)/L·(1 rad)² (≈ 1.5e-9 J), the elastic energy scale
     ///   of a beam bent by √2 rad.
@@ -289,7 +294,7 @@ impl Actuator {
         let mut atol = vec![rtol * q_scale; n];
         atol.resize(2 * n, rtol * 0.01);
         if !self.massless {
-            atol.resize(3 * n, (rtol * 0.01 * w1).max(1e-10));
+            atol.resize(3 * n, (rtol * 0.01 * w1).max(1e-13));
         }
         let e = atol.len();
         atol.resize(e + 3, rtol * e_el);
