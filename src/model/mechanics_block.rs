@@ -86,6 +86,7 @@ pub struct MechanicsBlock {
     // --- solve workspace ---
     u1: Vec<f64>,
     u2: Vec<f64>,
+    xv: Vec<[f64; 2]>,
     v: Vec<f64>,
 }
 
@@ -120,6 +121,7 @@ impl MechanicsBlock {
             dense_fallbacks: 0,
             u1: z.clone(),
             u2: z.clone(),
+            xv: vec![[0.0; 2]; n],
             v: z,
         }
     }
@@ -128,28 +130,6 @@ impl MechanicsBlock {
     /// positive).
     pub fn dense_fallbacks(&self) -> u64 {
         self.dense_fallbacks
-    }
-
-    /// `out_j ← e_j·Σ_{m≠j} a_jm X_m = w_j e_j·Σ_{m<j} L_m X_m + L_j e_j·Σ_{m>j} w_m X_m`
-    /// (one sweep each way).
-    fn off_diagonal_apply(&self, x: impl Fn(usize) -> [f64; 2], out: &mut [f64]) {
-        let n = self.n;
-        let (mut sx, mut sy) = (0.0, 0.0);
-        for j in (0..n).rev() {
-            let e = self.e[j];
-            out[j] = self.len[j] * (e[0] * sx + e[1] * sy);
-            let xj = x(j);
-            sx += self.w[j] * xj[0];
-            sy += self.w[j] * xj[1];
-        }
-        let (mut px, mut py) = (0.0, 0.0);
-        for j in 0..n {
-            let e = self.e[j];
-            out[j] += self.w[j] * (e[0] * px + e[1] * py);
-            let xj = x(j);
-            px += self.len[j] * xj[0];
-            py += self.len[j] * xj[1];
-        }
     }
 
     /// Keep the generators at the Jacobian point: after `configure` and `acceleration` (for
@@ -168,13 +148,11 @@ impl MechanicsBlock {
         self.k.copy_from_slice(&k[..n]);
         self.damp.copy_from_slice(&damp[..n]);
         // B_jj = ∂g_j/∂φ_j − Σ_{m≠j} a_jm e_j·R'_m (the diagonals of ∂c/∂φ and D).
-        let mut off = std::mem::take(&mut self.b_diag);
-        self.off_diagonal_apply(|m| self.rb[m], &mut off);
-        for j in 0..n {
-            let dg = self.len[j] * (-f[0] * self.e[j][0] - f[1] * self.e[j][1]);
-            off[j] = dg - off[j];
+        off_diagonal_apply(&self.len, &self.w, &self.e, &self.rb, &mut self.b_diag);
+        for ((bd, l), e) in self.b_diag.iter_mut().zip(&self.len).zip(&self.e) {
+            let dg = l * (-f[0] * e[0] - f[1] * e[1]);
+            *bd = dg - *bd;
         }
-        self.b_diag = off;
     }
 
     /// R_m for the shift c: (c − φ̇²/c) e + (2 φ̇ + ψ/c) e⊥.
@@ -221,7 +199,10 @@ impl MechanicsBlock {
             let gh = [gam[0] * h[0] + gam[1] * h[1], gam[2] * h[0] + gam[3] * h[1]];
             let gtp = [gam[0] * p[0] + gam[2] * p[1], gam[1] * p[0] + gam[3] * p[1]];
             let dl = [q[0] - gh[0] - u * dl_prev[0], q[1] - gh[1] - u * dl_prev[1]];
-            let dm = [g[0] - gtp[0] - l * dm_prev[0], g[1] - gtp[1] - l * dm_prev[1]];
+            let dm = [
+                g[0] - gtp[0] - l * dm_prev[0],
+                g[1] - gtp[1] - l * dm_prev[1],
+            ];
             let d = pjj - (p[0] * gh[0] + p[1] * gh[1]) - l * d_prev * u;
             if !(d > 0.0) || !d.is_finite() {
                 ok = false;
@@ -286,81 +267,100 @@ impl MechanicsBlock {
     /// substitution in system_jacobian.rs. O(n) (O(n²) after a dense fallback).
     pub fn solve(&mut self, s: &[f64], b_omega: &[f64], b_theta_c: &[f64], x_omega: &mut [f64]) {
         let n = self.n;
-        // u1 = S b_ω, u2 = S b_θc (φ), then v = A u1 + B u2.
+        let (s, b_omega, b_theta_c, x_omega) =
+            (&s[..n], &b_omega[..n], &b_theta_c[..n], &mut x_omega[..n]);
+        // u1 = S b_ω, u2 = S b_θc (φ), then v = A u1 + B u2 through X_m = e_m u1_m + R'_m u2_m.
+        let (u1, u2, xv) = (&mut self.u1[..n], &mut self.u2[..n], &mut self.xv[..n]);
+        let (e, rb) = (&self.e[..n], &self.rb[..n]);
         let (mut a1, mut a2) = (0.0, 0.0);
         for j in 0..n {
             a1 += b_omega[j];
             a2 += b_theta_c[j];
-            self.u1[j] = a1;
-            self.u2[j] = a2;
+            u1[j] = a1;
+            u2[j] = a2;
+            xv[j] = [e[j][0] * a1 + rb[j][0] * a2, e[j][1] * a1 + rb[j][1] * a2];
         }
-        let mut v = std::mem::take(&mut self.v);
-        self.off_diagonal_apply(
-            |m| {
-                let (e, r) = (self.e[m], self.rb[m]);
-                [
-                    e[0] * self.u1[m] + r[0] * self.u2[m],
-                    e[1] * self.u1[m] + r[1] * self.u2[m],
-                ]
-            },
-            &mut v,
-        );
+        let v = &mut self.v[..n];
+        off_diagonal_apply(&self.len, &self.w, e, xv, v);
+        let (a_diag, b_diag, k) = (&self.a_diag[..n], &self.b_diag[..n], &self.k[..n]);
         for j in 0..n {
-            v[j] += self.a_diag[j] * self.u1[j] + self.b_diag[j] * self.u2[j];
-        }
-        // The θ-diagonal part d = s − K b_θc, into u1.
-        for j in 0..n {
-            self.u1[j] = s[j] - self.k[j] * b_theta_c[j];
+            v[j] += a_diag[j] * u1[j] + b_diag[j] * u2[j];
+            // The θ-diagonal part d = s − K b_θc, into u1.
+            u1[j] = s[j] - k[j] * b_theta_c[j];
         }
         if self.use_dense {
             // Right-hand side in θ: Sᵀ v + d.
             let mut acc = 0.0;
             for j in (0..n).rev() {
                 acc += v[j];
-                x_omega[j] = acc + self.u1[j];
+                x_omega[j] = acc + u1[j];
             }
             lu_solve(&self.dense, &self.dense_piv, n, x_omega);
-            self.v = v;
             return;
         }
         // Right-hand side in φ: v + S⁻ᵀ d.
         for j in 0..n {
-            let next = if j + 1 < n { self.u1[j + 1] } else { 0.0 };
-            v[j] += self.u1[j] - next;
+            let next = if j + 1 < n { u1[j + 1] } else { 0.0 };
+            v[j] += u1[j] - next;
         }
         // L y = r: y_j = r_j − p_j·η − l_j y_{j−1}, η = Σ_{k<j−1} λ_k y_k.
+        let (w, lam, l_sub) = (&self.w[..n], &self.lam[..n], &self.l_sub[..n]);
         let (mut ex, mut ey) = (0.0, 0.0);
         let mut y_prev = 0.0;
+        let mut lam_prev = [0.0; 2];
         for j in 0..n {
-            let [ec, es] = self.e[j];
-            let yj = v[j] - self.w[j] * (ec * ex + es * ey) - self.l_sub[j] * y_prev;
-            if j > 0 {
-                let lp = self.lam[j - 1];
-                ex += lp[0] * y_prev;
-                ey += lp[1] * y_prev;
-            }
+            let [ec, es] = e[j];
+            let yj = v[j] - w[j] * (ec * ex + es * ey) - l_sub[j] * y_prev;
+            ex += lam_prev[0] * y_prev;
+            ey += lam_prev[1] * y_prev;
             v[j] = yj;
             y_prev = yj;
+            lam_prev = lam[j];
         }
-        // U z = δ⁻¹ y: z_j = (y_j − δμ_j·ζ)/δ_j − u_{j+1} z_{j+1}, ζ = Σ_{m>j+1} h_m z_m.
+        // U z = δ⁻¹ y: z_j = y_j/δ_j − μ_j·ζ − u_{j+1} z_{j+1}, ζ = Σ_{m>j+1} h_m z_m.
+        let (mu, u_sup, h, piv) = (
+            &self.mu[..n],
+            &self.u_sup[..n],
+            &self.h[..n],
+            &self.piv[..n],
+        );
         let (mut zx, mut zy) = (0.0, 0.0);
         let mut z_next = 0.0;
+        let (mut u_next, mut h_next) = (0.0, [0.0; 2]);
         for j in (0..n).rev() {
-            let (mu, u_next) = (self.mu[j], if j + 1 < n { self.u_sup[j + 1] } else { 0.0 });
-            let zj = v[j] / self.piv[j] - (mu[0] * zx + mu[1] * zy) - u_next * z_next;
-            if j + 1 < n {
-                let h = self.h[j + 1];
-                zx += h[0] * z_next;
-                zy += h[1] * z_next;
-            }
+            let m = mu[j];
+            let zj = v[j] / piv[j] - (m[0] * zx + m[1] * zy) - u_next * z_next;
+            zx += h_next[0] * z_next;
+            zy += h_next[1] * z_next;
             v[j] = zj;
             z_next = zj;
+            u_next = u_sup[j];
+            h_next = h[j];
         }
         // x = S⁻¹ z.
-        x_omega[0] = v[0];
-        for j in 1..n {
-            x_omega[j] = v[j] - v[j - 1];
+        let mut prev = 0.0;
+        for j in 0..n {
+            x_omega[j] = v[j] - prev;
+            prev = v[j];
         }
-        self.v = v;
+    }
+}
+
+/// `out_j ← e_j·Σ_{m≠j} a_jm X_m = w_j e_j·Σ_{m<j} L_m X_m + L_j e_j·Σ_{m>j} w_m X_m` for
+/// the chain's generators `len` (L) and `w` (one sweep each way).
+fn off_diagonal_apply(len: &[f64], w: &[f64], e: &[[f64; 2]], x: &[[f64; 2]], out: &mut [f64]) {
+    let n = out.len();
+    let (len, w, e, x) = (&len[..n], &w[..n], &e[..n], &x[..n]);
+    let (mut sx, mut sy) = (0.0, 0.0);
+    for j in (0..n).rev() {
+        out[j] = len[j] * (e[j][0] * sx + e[j][1] * sy);
+        sx += w[j] * x[j][0];
+        sy += w[j] * x[j][1];
+    }
+    let (mut px, mut py) = (0.0, 0.0);
+    for j in 0..n {
+        out[j] += w[j] * (e[j][0] * px + e[j][1] * py);
+        px += len[j] * x[j][0];
+        py += len[j] * x[j][1];
     }
 }

@@ -212,8 +212,12 @@ impl Actuator {
                 self.col[i] = self.dtau[i] * self.x[i];
                 self.col2[i] = b[n + i] / c;
             }
-            self.mech
-                .solve(&self.col, &b[2 * n..3 * n], &self.col2, &mut self.x[2 * n..3 * n]);
+            self.mech.solve(
+                &self.col,
+                &b[2 * n..3 * n],
+                &self.col2,
+                &mut self.x[2 * n..3 * n],
+            );
             for i in 0..n {
                 self.x[n + i] = (b[n + i] + self.x[2 * n + i]) / c;
             }
