@@ -9,6 +9,7 @@
 use super::electrical::Line;
 use super::laws::{ClampEvents, Laws};
 use super::mechanics::Chain;
+use super::mechanics_block::MechanicsBlock;
 use super::outputs::{Constants, Outputs, STATIONS};
 use super::params::{ParamError, Params};
 use crate::solver::{OdeSystem, Tolerances};
@@ -101,11 +102,11 @@ pub struct Actuator {
     pub(super) jmw: Vec<f64>,
     pub(super) je: Vec<f64>,
     pub(super) gjac: Vec<f64>,
-    /// Massive fast path: X_θ, X_ω, M̂ (J_ωθ = M̂⁻¹X_θ, J_ωθ̇ = M̂⁻¹X_ω) and ∂τ/∂Q (diagonal).
-    pub(super) xt: Vec<f64>,
-    pub(super) xw: Vec<f64>,
-    pub(super) mhat: Vec<f64>,
+    /// Massive: the mechanical block of W in generator form (mechanics_block.rs) and
+    /// ∂τ/∂Q (diagonal).
+    pub(super) mech: MechanicsBlock,
     pub(super) dtau: Vec<f64>,
+    /// Massless: the dense n×n block cI − J_θθ and its pivots.
     pub(super) w2: Vec<f64>,
     pub(super) piv2: Vec<usize>,
     pub(super) c_fact: f64,
@@ -167,6 +168,7 @@ impl Actuator {
         let z = vec![0.0; n];
         let nn = vec![0.0; n * n];
         let nmech = if massless { n } else { 2 * n };
+        let mech = MechanicsBlock::new(&chain);
         Ok(Actuator {
             moment_coef: params.alpha * (params.h_s + params.h_p) / (2.0 * seg),
             theta0: params.kappa0 * seg,
@@ -209,9 +211,7 @@ impl Actuator {
             jmw: nn.clone(),
             je: vec![0.0; ENERGIES * (n + nmech)],
             gjac: nn.clone(),
-            xt: nn.clone(),
-            xw: nn.clone(),
-            mhat: nn.clone(),
+            mech,
             dtau: z.clone(),
             w2: nn.clone(),
             piv2: vec![0; n],
@@ -273,9 +273,14 @@ impl Actuator {
     /// - Q_i: C_cell(0)·1.5 V, the charge of a cell at the edge of the fitted range;
     /// - θ_i: 0.01 rad (`atol = rtol/100` on the angles, which kept the global error within rtol
     ///   in the method comparison of `src/solver/rodas4.rs`);
-    /// - θ̇_i: 0.01 rad · ω₁, but never below 1e-10 rad/s: θ̈ carries ≈ 1e-11 rad/s² of
+    /// - θ̇_i: 0.01 rad · ω₁, but never below 1e-13 rad/s: θ̈ carries ≈ 1e-11 rad/s² of
     ///   rounding noise near equilibrium (inertia 1e-13 kg·m² against moments 1e-8 N·m), and
-    ///   a tighter atol stalls step control (seen in an independent scipy run of this model);
+    ///   an atol at that noise stalls step control (seen in an independent scipy run of this
+    ///   model); Rodas4's error estimate sees the noise times the step (≈ 1e-14 rad/s at the
+    ///   1 ms steps of an rtol 1e-12 run). With ω₁ ≈ 66 rad/s the floor bites below rtol
+    ///   ≈ 1.5e-13. A floor of 1e-10 rad/s bit below 1.5e-10, so the rtol 1e-10 run and the
+    ///   1e-12 reference of the work-precision table (src/solver/rodas4.rs) shared one θ̇
+    ///   atol, and E_kin missed rtol there (2.7e-10; 7.5e-11 with 1e-13);
     /// - W_in, W_joule, E_el: n·C_cell(0)·(1.5 V)² (≈ 8e-4 J by default);
     /// - W_act, W_ext, W_damp, W_mod: EI(0)/L·(1 rad)² (≈ 1.5e-9 J), the elastic energy scale
     ///   of a beam bent by √2 rad.
@@ -289,7 +294,7 @@ impl Actuator {
         let mut atol = vec![rtol * q_scale; n];
         atol.resize(2 * n, rtol * 0.01);
         if !self.massless {
-            atol.resize(3 * n, (rtol * 0.01 * w1).max(1e-10));
+            atol.resize(3 * n, (rtol * 0.01 * w1).max(1e-13));
         }
         let e = atol.len();
         atol.resize(e + 3, rtol * e_el);
