@@ -4,8 +4,8 @@
 
 Left: one advance per half period (4 steps), error of the state at 20 s. Right: the
 importer's 2000 × 0.01 s communication steps, error of θ_tip and i over the points.
-Wall time (median) against error, one line per method and pattern, rtol 1e-4 … 1e-10
-along each line.
+CPU time of the run (median; the machine's load inflates wall time) against error, one
+line per method and pattern, rtol 1e-4 … 1e-10 along each line.
 """
 
 import csv
@@ -29,10 +29,10 @@ def main(src: str, dst: str) -> None:
         rows = list(csv.DictReader(f))
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
     panels = [
-        (axes[0], ["4 steps"], "err_end", "one advance per half period: error of the state at 20 s"),
+        (axes[0], ["half_periods"], "err_end", "one advance per half period: error of the state at 20 s"),
         (
             axes[1],
-            ["grid, land", "grid, interpolate"],
+            ["grid_land", "grid_interpolate"],
             "err_grid",
             "2000 × 0.01 s communication steps: error of θ_tip, i",
         ),
@@ -41,17 +41,18 @@ def main(src: str, dst: str) -> None:
         for method, (label, color, marker) in STYLE.items():
             for pattern in patterns:
                 pts = [
-                    (float(r[column]), float(r["wall_ms"]), float(r["rtol"]))
+                    (float(r[column]), float(r["cpu_ms"]), float(r["rtol"]))
                     for r in rows
                     if r["method"] == method and r["pattern"] == pattern
                 ]
+                pts = [p for p in pts if p[0] == p[0]]  # failed rows are absent, NaN errors dropped
                 if not pts:
                     continue
                 pts.sort(key=lambda p: -p[2])
-                dashed = pattern == "grid, interpolate" or (pattern == "grid, land" and method == "rodas4")
+                dashed = pattern == "grid_interpolate" or (pattern == "grid_land" and method == "rodas4")
                 name = label
                 if len(patterns) > 1 and method != "rodas4":
-                    name += " (" + pattern.split(", ")[1] + ")"
+                    name += " (" + pattern.split("_")[1] + ")"
                 if len(patterns) > 1 and method == "rodas4":
                     name += " (look-ahead)"
                 ax.loglog(
@@ -60,7 +61,7 @@ def main(src: str, dst: str) -> None:
                     color=color,
                     marker=marker,
                     linestyle="--" if dashed and method != "rodas4" else "-",
-                    markerfacecolor="none" if pattern == "grid, interpolate" else color,
+                    markerfacecolor="none" if pattern == "grid_interpolate" else color,
                     label=name,
                 )
         ax.set_title(title, fontsize=10)
@@ -68,7 +69,7 @@ def main(src: str, dst: str) -> None:
         ax.grid(True, which="both", alpha=0.3)
         ax.invert_xaxis()
         ax.legend(fontsize=8)
-    axes[0].set_ylabel("wall time, ms (median)")
+    axes[0].set_ylabel("CPU time of the run, ms (median)")
     fig.suptitle(
         "Default experiment (±1.1 V square wave, 0.1 Hz, 20 s, n = 5), rtol 1e-4 … 1e-10, same model and Jacobian",
         fontsize=10,

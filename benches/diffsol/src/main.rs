@@ -178,7 +178,7 @@ fn main() {
                 csv.push_str(&format!(
                     "{},{},{rtol:e},{:e},{:e},{},{},{},{},{},{err_end:e},{err_grid:e}\n",
                     method.key(),
-                    pattern.key(),
+                    pattern.csv_key(),
                     wall * 1e3,
                     cpu * 1e3,
                     run.steps,

@@ -80,6 +80,14 @@ impl Pattern {
             Pattern::GridInterp => "grid, interpolate",
         }
     }
+    /// The name in the CSV.
+    pub fn csv_key(self) -> &'static str {
+        match self {
+            Pattern::HalfPeriods => "half_periods",
+            Pattern::GridLand => "grid_land",
+            Pattern::GridInterp => "grid_interpolate",
+        }
+    }
     pub fn is_grid(self) -> bool {
         self != Pattern::HalfPeriods
     }
@@ -149,6 +157,8 @@ pub fn diffsol(method: Method, rtol: f64, pattern: Pattern) -> Result<Run, Strin
         .atol(atol)
         .build_from_eqn(Trilayer::new(actuator))
         .map_err(|e| e.to_string())?;
+    // diffsol stops at 5000 steps by default; the FMU's budget is 100 000 per doStep.
+    problem.ode_options.max_number_timesteps = 1_000_000;
     let mut run = Run::default();
     for s in 0..SEGMENTS {
         let t0 = s as f64 * HALF_PERIOD;
