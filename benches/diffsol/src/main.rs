@@ -11,6 +11,7 @@
 //! - `err grid`: max over the 2000 communication points of |θ_tip − ref| and |i − ref|, each
 //!   relative to the reference's range (the grid patterns only).
 //!
+//! `reference-check` compares the reference with diffsol's BDF and ESDIRK34 at rtol 1e-12.
 //! `quick` runs rtol 1e-4, 1e-6, 1e-8 with fewer repetitions. `csv PATH` writes the rows as
 //! CSV (`docs/figures/work-precision.csv`, drawn by `benches/diffsol/plot.py`).
 
@@ -129,6 +130,21 @@ fn main() {
     let min_runs = if quick { 1 } else { 3 };
 
     let reference = Reference::new();
+    if args.iter().any(|a| a == "reference-check") {
+        // The reference against independent methods at the same tolerance.
+        for method in [Method::Bdf, Method::Esdirk34] {
+            match runs::diffsol(method, 1e-12, Pattern::GridInterp) {
+                Ok(run) => println!(
+                    "{} at rtol 1e-12 against the reference: err end {:.1e}, err grid {:.1e}",
+                    method.name(),
+                    reference.err_end(&run),
+                    reference.err_grid(&run)
+                ),
+                Err(msg) => println!("{msg}"),
+            }
+        }
+        return;
+    }
     println!("Default experiment (±1.1 V square wave, 0.1 Hz, 20 s, n = 5); same model, analytic");
     println!(
         "Jacobian and tolerances for every method; median wall and CPU time of ≥ {min_runs} runs;"
