@@ -202,6 +202,8 @@ pub fn diffsol(method: Method, rtol: f64, pattern: Pattern) -> Result<Run, Strin
     }
     let counts = problem.eqn.counts();
     run.rhs = counts.rhs;
+    // A Jacobian-vector product costs a full `dense_jacobian` here, so it counts as one;
+    // diffsol's implicit methods asked for none in the measured runs (they use the matrix).
     run.jacobians = counts.jacobians + counts.jac_mul;
     run.end = y;
     Ok(run)
