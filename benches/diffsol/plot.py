@@ -1,6 +1,6 @@
 """Work-precision diagram of the diffsol comparison (benches/diffsol/src/main.rs).
 
-    python benches/diffsol/plot.py docs/figures/work-precision.csv docs/figures/work-precision.png
+    .venv/bin/python benches/diffsol/plot.py docs/figures/work-precision.csv docs/figures/work-precision.png
 
 Left: one advance per half period (4 steps), error of the state at 20 s. Right: the
 importer's 2000 × 0.01 s communication steps, error of θ_tip and i over the points.
