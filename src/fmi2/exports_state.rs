@@ -1,6 +1,7 @@
 //! The six FMU-state exports of FMI 2.0 (get/set/free, serialize/deserialize), split
 //! from `exports.rs` for length; same conventions and the same common safety contract
-//! (see there). The byte format is in `fmu_state.rs`.
+//! (see there). The FMI 2 identity of the byte format
+//! is in `fmu_state.rs`, the format itself in src/simulation/state_codec.rs.
 #![allow(non_snake_case)]
 
 use super::boundary::{

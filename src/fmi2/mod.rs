@@ -5,9 +5,11 @@
 //!   handing off to safe code, each checked against its `fmi2XxxTYPE` at compile time;
 //! - [`boundary`]: handles, NULL/length helpers, the panic boundary;
 //! - [`state_machine`]: the Co-Simulation call-order table and its one check;
-//! - [`instance`] and [`dispatch`] (safe): the instance, its life cycle, `fmi2DoStep`,
-//!   and the get/set dispatch through `crate::variables`;
-//! - [`fmu_state`] (safe): the versioned, checksummed byte format of FMU states;
+//! - [`instance`] and [`dispatch`] (safe): the instance (logger, call-order state and the
+//!   core, `crate::simulation::Simulation`), its life cycle, `fmi2DoStep`, and the get/set
+//!   dispatch through `crate::variables`;
+//! - [`fmu_state`] (safe): FMU states: the call-order state and a copy of the core; bytes in
+//!   the core's one format (src/simulation/state_codec.rs) under this layer's magic and GUID;
 //! - [`logger`]: the importer's logger, called with "%s"; [`categories`] (safe): the log
 //!   categories, also used by the packager for `<LogCategories>` ([`LOG_CATEGORIES`]).
 //!

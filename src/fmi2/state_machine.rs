@@ -10,7 +10,7 @@
 //! - `fmi2Set*` of inputs is accepted in `instantiated` (the spec's `instantiated` row
 //!   already allows `initial=exact|approx`, and importers set inputs there too).
 //!
-//! Which *variable* may be set in which state is decided per variable in `instance.rs`.
+//! Which *variable* may be set in which state is decided per variable in `dispatch.rs`.
 //!
 //! `fmi2FreeInstance` is not in the table: it frees in every state, because refusing it
 //! would leak the instance.

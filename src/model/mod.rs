@@ -1,6 +1,6 @@
 //! The physics of the trilayer actuator (docs/model.md): safe Rust, no FFI types, no FMI.
 //!
-//! Public contract used by `src/simulation.rs` (do not change without updating it):
+//! Public contract used by `src/simulation/` (do not change without updating it):
 //! - [`Params`] (params.rs) with `Default` = the defaults of docs/model.md;
 //! - `Actuator::new(Params) -> Result<Actuator, ParamError>` validates (docs/model.md §2 rules)
 //!   and precomputes; `ParamError { parameter, message }` names the parameter;

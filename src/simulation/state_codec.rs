@@ -512,3 +512,98 @@ fn read_numerics(r: &mut Reader, sim: &Simulation) -> Result<Numerics, String> {
     n.held_restore(sim.inputs);
     Ok(n)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{InputVar, Params};
+
+    const A: StateFormat = StateFormat {
+        magic: *b"LAYER--A",
+        token_name: "GUID",
+        token: "{a}",
+    };
+
+    fn stepped() -> Simulation {
+        let p = Params {
+            n: 3,
+            massless: true,
+            zeta: 0.8,
+            ..Params::default()
+        };
+        let mut s = Simulation::new(p, 1e-7, 0.5).unwrap();
+        s.set_input(InputVar::U, 1.1);
+        s.do_step(0.25).unwrap();
+        s.set_input_derivative(InputVar::FTipY, -1e-6);
+        s
+    }
+
+    #[test]
+    fn another_layers_magic_or_token_is_refused() {
+        let bytes = stepped().serialize_as(&A, 7);
+        let (back, layer) = Simulation::deserialize_as(&bytes, &A).unwrap();
+        assert_eq!((layer, back.serialize_as(&A, 7)), (7, bytes.clone()));
+        let other_magic = StateFormat {
+            magic: *b"LAYER--B",
+            ..A
+        };
+        let e = Simulation::deserialize_as(&bytes, &other_magic).unwrap_err();
+        assert!(e.to_string().contains("bad magic number"), "{e}");
+        let other_token = StateFormat {
+            token_name: "instantiationToken",
+            token: "{b}",
+            ..A
+        };
+        let e = Simulation::deserialize_as(&bytes, &other_token).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("instantiationToken {a} is not this FMU's instantiationToken {b}"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn every_parameter_kind_and_the_experiment_round_trip() {
+        let a = stepped();
+        let b = Simulation::deserialize_as(&a.serialize_as(&A, 0), &A)
+            .unwrap()
+            .0;
+        assert_eq!(b.params(), a.params());
+        assert_eq!(b.experiment(), a.experiment());
+        assert_eq!(b.rtol(), 1e-7);
+        assert_eq!(b.input_derivative(InputVar::FTipY), -1e-6);
+        assert_eq!(
+            b.integrator().unwrap().state(),
+            a.integrator().unwrap().state()
+        );
+        assert!(b.is_initialized());
+    }
+
+    #[test]
+    fn a_configuring_state_restores_and_initializes() {
+        let mut a = Simulation::with_start_values();
+        a.params_mut().n = 4;
+        a.setup_experiment(Some(1e-5), 1.0, Some(3.0)).unwrap();
+        a.set_input(InputVar::U, 0.7);
+        let bytes = a.serialize_as(&A, 1);
+        let (mut b, _) = Simulation::deserialize_as(&bytes, &A).unwrap();
+        assert!(!b.is_initialized() && b.integrator().is_none());
+        for s in [&mut a, &mut b] {
+            s.initialize().unwrap();
+            s.do_step_at(1.0, 0.5).unwrap();
+        }
+        assert_eq!(a.serialize_as(&A, 3), b.serialize_as(&A, 3));
+    }
+
+    #[test]
+    fn a_parameter_the_model_refuses_is_refused_by_name() {
+        let mut a = stepped();
+        a.params.zeta = -1.0;
+        let e = Simulation::deserialize_as(&a.serialize_as(&A, 0), &A).unwrap_err();
+        assert!(
+            e.to_string().contains("the stored parameters are invalid"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("zeta"), "{e}");
+    }
+}

@@ -5,7 +5,7 @@
 //! iteration matrix `W = c·I − J` (`c = 1/(γh)`), so that a model can exploit its
 //! block structure while a plain dense system ([`DenseSystem`]) serves the tests.
 //!
-//! Contract (shared by every module; see also `src/simulation.rs`):
+//! Contract (shared by every module; see also `src/simulation/`):
 //! - `advance_to(sys, t_end, max_steps)` integrates from the current time to exactly
 //!   `t_end`, never past it (`Ok(())` or a [`SolverError`]); the work done is counted in
 //!   the cumulative [`Stats`] of `stats()`;
