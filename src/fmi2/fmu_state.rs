@@ -7,8 +7,6 @@
 //! every field), then that the call-order state is one a state can be taken in and fits
 //! the core's phase. Each refusal says what was wrong.
 
-use std::sync::LazyLock;
-
 use crate::simulation::{SimError, Simulation, StateFormat};
 
 use super::state_machine::MachineState;
@@ -18,14 +16,8 @@ pub use crate::simulation::fnv1a64;
 /// The magic number of FMI 2 FMU states.
 pub const MAGIC: [u8; 8] = *b"TRILAYST";
 
-static GUID: LazyLock<String> = LazyLock::new(crate::variables::guid);
-
 fn format() -> StateFormat<'static> {
-    StateFormat {
-        magic: MAGIC,
-        token_name: "GUID",
-        token: &GUID,
-    }
+    StateFormat::with_guid(MAGIC, "GUID")
 }
 
 /// An FMU state: all of the instance but its identity (name, logger).

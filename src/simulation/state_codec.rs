@@ -52,11 +52,7 @@ pub const RUST_API_MAGIC: [u8; 8] = *b"TRLYCORE";
 static GUID: LazyLock<String> = LazyLock::new(crate::variables::guid);
 
 fn rust_api_format() -> StateFormat<'static> {
-    StateFormat {
-        magic: RUST_API_MAGIC,
-        token_name: "GUID",
-        token: &GUID,
-    }
+    StateFormat::with_guid(RUST_API_MAGIC, "GUID")
 }
 
 /// Who writes and reads a state: the magic number and the identity token (with its name
@@ -67,6 +63,18 @@ pub struct StateFormat<'a> {
     /// What the token is called in messages ("GUID", "instantiationToken").
     pub token_name: &'a str,
     pub token: &'a str,
+}
+
+impl StateFormat<'static> {
+    /// The format of this FMU's layer with magic number `magic`, its token the GUID
+    /// (`crate::variables::guid`), called `token_name` in messages.
+    pub fn with_guid(magic: [u8; 8], token_name: &'static str) -> StateFormat<'static> {
+        StateFormat {
+            magic,
+            token_name,
+            token: &GUID,
+        }
+    }
 }
 
 /// FNV-1a, 64 bit: written out here because it is five lines and needs no dependency.
