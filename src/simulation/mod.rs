@@ -31,6 +31,7 @@
 
 #![forbid(unsafe_code)]
 
+mod bytes;
 mod error;
 mod numerics;
 mod state_codec;

@@ -40,6 +40,7 @@ use crate::model::Input;
 use crate::solver::{IntegratorState, LookAhead, Stats};
 use crate::variables::{variables, Slot};
 
+use super::bytes::{Reader, Writer};
 use super::numerics::{Numerics, DEFAULT_MAX_STEPS};
 use super::{Experiment, SimError, Simulation};
 
@@ -85,32 +86,6 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
     h
-}
-
-struct Writer(Vec<u8>);
-
-impl Writer {
-    fn u8(&mut self, v: u8) {
-        self.0.push(v);
-    }
-    fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn u64(&mut self, v: u64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn f64(&mut self, v: f64) {
-        self.u64(v.to_bits());
-    }
-    fn f64s(&mut self, v: &[f64]) {
-        for &x in v {
-            self.f64(x);
-        }
-    }
-    fn opt(&mut self, v: Option<f64>) {
-        self.u8(u8::from(v.is_some()));
-        self.f64(v.unwrap_or(0.0));
-    }
 }
 
 /// The parameter rows of the variable table, in table order.
@@ -243,80 +218,6 @@ impl Simulation {
     }
 }
 
-/// A cursor that refuses to read past the end, naming what it was reading.
-struct Reader<'a> {
-    bytes: &'a [u8],
-    pos: usize,
-}
-
-impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
-        let end = self
-            .pos
-            .checked_add(n)
-            .filter(|&e| e <= self.bytes.len())
-            .ok_or_else(|| {
-                format!(
-                    "truncated: {} bytes, ended while reading {what} at byte {}",
-                    self.bytes.len(),
-                    self.pos
-                )
-            })?;
-        let s = &self.bytes[self.pos..end];
-        self.pos = end;
-        Ok(s)
-    }
-    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
-        let s = self.take(N, what)?;
-        let mut a = [0u8; N];
-        a.copy_from_slice(s);
-        Ok(a)
-    }
-    fn u8(&mut self, what: &str) -> Result<u8, String> {
-        Ok(self.array::<1>(what)?[0])
-    }
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.array(what)?))
-    }
-    fn u64(&mut self, what: &str) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(self.array(what)?))
-    }
-    fn f64(&mut self, what: &str) -> Result<f64, String> {
-        Ok(f64::from_bits(self.u64(what)?))
-    }
-    fn finite(&mut self, what: &str) -> Result<f64, String> {
-        let x = self.f64(what)?;
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(format!("{what}: {x} is not finite"))
-        }
-    }
-    fn finites<const N: usize>(&mut self, what: &str) -> Result<[f64; N], String> {
-        let mut a = [0.0; N];
-        for x in &mut a {
-            *x = self.finite(what)?;
-        }
-        Ok(a)
-    }
-    fn finite_vec(&mut self, n: usize, what: &str) -> Result<Vec<f64>, String> {
-        // The length was checked against the model, so this allocation is bounded.
-        (0..n).map(|_| self.finite(what)).collect()
-    }
-    fn flag(&mut self, what: &str) -> Result<bool, String> {
-        match self.u8(what)? {
-            0 => Ok(false),
-            1 => Ok(true),
-            b => Err(format!("{what}: flag byte {b} is neither 0 nor 1")),
-        }
-    }
-    fn opt(&mut self, what: &str) -> Result<Option<f64>, String> {
-        let present = self.flag(what)?;
-        let x = self.f64(what)?;
-        Ok(present.then_some(x))
-    }
-}
-
 fn read(bytes: &[u8], format: &StateFormat) -> Result<(Simulation, u8), String> {
     let mut r = Reader { bytes, pos: 0 };
     if bytes.is_empty() {
@@ -427,18 +328,18 @@ fn read_payload(r: &mut Reader) -> Result<(Simulation, u8), String> {
             _ => return Err(format!("parameter {name}: type tag {tag} does not fit")),
         }
     }
-    // Through the core's own checks, as if an importer had set them up.
+    if let Some(tol) = tolerance {
+        if !(tol > 0.0 && tol.is_finite()) {
+            return Err(format!("the tolerance {tol} is not positive and finite"));
+        }
+    }
+    // The time interval through the core's own check.
     sim.set_experiment(Experiment {
         tolerance,
         start_time,
         stop_time,
     })
     .map_err(|e| e.to_string())?;
-    if let Some(tol) = tolerance {
-        if !(tol > 0.0 && tol.is_finite()) {
-            return Err(format!("the tolerance {tol} is not positive and finite"));
-        }
-    }
     sim.inputs = inputs;
     sim.slopes = slopes;
     sim.max_steps = max_steps;
