@@ -40,6 +40,7 @@ use crate::model::Input;
 use crate::solver::{IntegratorState, LookAhead, Stats};
 use crate::variables::{variables, Slot};
 
+use super::bytes::{Reader, Writer};
 use super::numerics::{Numerics, DEFAULT_MAX_STEPS};
 use super::{Experiment, SimError, Simulation};
 
@@ -52,11 +53,7 @@ pub const RUST_API_MAGIC: [u8; 8] = *b"TRLYCORE";
 static GUID: LazyLock<String> = LazyLock::new(crate::variables::guid);
 
 fn rust_api_format() -> StateFormat<'static> {
-    StateFormat {
-        magic: RUST_API_MAGIC,
-        token_name: "GUID",
-        token: &GUID,
-    }
+    StateFormat::with_guid(RUST_API_MAGIC, "GUID")
 }
 
 /// Who writes and reads a state: the magic number and the identity token (with its name
@@ -69,6 +66,18 @@ pub struct StateFormat<'a> {
     pub token: &'a str,
 }
 
+impl StateFormat<'static> {
+    /// The format of this FMU's layer with magic number `magic`, its token the GUID
+    /// (`crate::variables::guid`), called `token_name` in messages.
+    pub fn with_guid(magic: [u8; 8], token_name: &'static str) -> StateFormat<'static> {
+        StateFormat {
+            magic,
+            token_name,
+            token: &GUID,
+        }
+    }
+}
+
 /// FNV-1a, 64 bit: written out here because it is five lines and needs no dependency.
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
@@ -77,32 +86,6 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
     h
-}
-
-struct Writer(Vec<u8>);
-
-impl Writer {
-    fn u8(&mut self, v: u8) {
-        self.0.push(v);
-    }
-    fn u32(&mut self, v: u32) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn u64(&mut self, v: u64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
-    }
-    fn f64(&mut self, v: f64) {
-        self.u64(v.to_bits());
-    }
-    fn f64s(&mut self, v: &[f64]) {
-        for &x in v {
-            self.f64(x);
-        }
-    }
-    fn opt(&mut self, v: Option<f64>) {
-        self.u8(u8::from(v.is_some()));
-        self.f64(v.unwrap_or(0.0));
-    }
 }
 
 /// The parameter rows of the variable table, in table order.
@@ -235,80 +218,6 @@ impl Simulation {
     }
 }
 
-/// A cursor that refuses to read past the end, naming what it was reading.
-struct Reader<'a> {
-    bytes: &'a [u8],
-    pos: usize,
-}
-
-impl<'a> Reader<'a> {
-    fn take(&mut self, n: usize, what: &str) -> Result<&'a [u8], String> {
-        let end = self
-            .pos
-            .checked_add(n)
-            .filter(|&e| e <= self.bytes.len())
-            .ok_or_else(|| {
-                format!(
-                    "truncated: {} bytes, ended while reading {what} at byte {}",
-                    self.bytes.len(),
-                    self.pos
-                )
-            })?;
-        let s = &self.bytes[self.pos..end];
-        self.pos = end;
-        Ok(s)
-    }
-    fn array<const N: usize>(&mut self, what: &str) -> Result<[u8; N], String> {
-        let s = self.take(N, what)?;
-        let mut a = [0u8; N];
-        a.copy_from_slice(s);
-        Ok(a)
-    }
-    fn u8(&mut self, what: &str) -> Result<u8, String> {
-        Ok(self.array::<1>(what)?[0])
-    }
-    fn u32(&mut self, what: &str) -> Result<u32, String> {
-        Ok(u32::from_le_bytes(self.array(what)?))
-    }
-    fn u64(&mut self, what: &str) -> Result<u64, String> {
-        Ok(u64::from_le_bytes(self.array(what)?))
-    }
-    fn f64(&mut self, what: &str) -> Result<f64, String> {
-        Ok(f64::from_bits(self.u64(what)?))
-    }
-    fn finite(&mut self, what: &str) -> Result<f64, String> {
-        let x = self.f64(what)?;
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(format!("{what}: {x} is not finite"))
-        }
-    }
-    fn finites<const N: usize>(&mut self, what: &str) -> Result<[f64; N], String> {
-        let mut a = [0.0; N];
-        for x in &mut a {
-            *x = self.finite(what)?;
-        }
-        Ok(a)
-    }
-    fn finite_vec(&mut self, n: usize, what: &str) -> Result<Vec<f64>, String> {
-        // The length was checked against the model, so this allocation is bounded.
-        (0..n).map(|_| self.finite(what)).collect()
-    }
-    fn flag(&mut self, what: &str) -> Result<bool, String> {
-        match self.u8(what)? {
-            0 => Ok(false),
-            1 => Ok(true),
-            b => Err(format!("{what}: flag byte {b} is neither 0 nor 1")),
-        }
-    }
-    fn opt(&mut self, what: &str) -> Result<Option<f64>, String> {
-        let present = self.flag(what)?;
-        let x = self.f64(what)?;
-        Ok(present.then_some(x))
-    }
-}
-
 fn read(bytes: &[u8], format: &StateFormat) -> Result<(Simulation, u8), String> {
     let mut r = Reader { bytes, pos: 0 };
     if bytes.is_empty() {
@@ -419,18 +328,18 @@ fn read_payload(r: &mut Reader) -> Result<(Simulation, u8), String> {
             _ => return Err(format!("parameter {name}: type tag {tag} does not fit")),
         }
     }
-    // Through the core's own checks, as if an importer had set them up.
+    if let Some(tol) = tolerance {
+        if !(tol > 0.0 && tol.is_finite()) {
+            return Err(format!("the tolerance {tol} is not positive and finite"));
+        }
+    }
+    // The time interval through the core's own check.
     sim.set_experiment(Experiment {
         tolerance,
         start_time,
         stop_time,
     })
     .map_err(|e| e.to_string())?;
-    if let Some(tol) = tolerance {
-        if !(tol > 0.0 && tol.is_finite()) {
-            return Err(format!("the tolerance {tol} is not positive and finite"));
-        }
-    }
     sim.inputs = inputs;
     sim.slopes = slopes;
     sim.max_steps = max_steps;
@@ -511,4 +420,99 @@ fn read_numerics(r: &mut Reader, sim: &Simulation) -> Result<Numerics, String> {
     // What the outputs see: the held inputs, without new scale warnings.
     n.held_restore(sim.inputs);
     Ok(n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{InputVar, Params};
+
+    const A: StateFormat = StateFormat {
+        magic: *b"LAYER--A",
+        token_name: "GUID",
+        token: "{a}",
+    };
+
+    fn stepped() -> Simulation {
+        let p = Params {
+            n: 3,
+            massless: true,
+            zeta: 0.8,
+            ..Params::default()
+        };
+        let mut s = Simulation::new(p, 1e-7, 0.5).unwrap();
+        s.set_input(InputVar::U, 1.1);
+        s.do_step(0.25).unwrap();
+        s.set_input_derivative(InputVar::FTipY, -1e-6);
+        s
+    }
+
+    #[test]
+    fn another_layers_magic_or_token_is_refused() {
+        let bytes = stepped().serialize_as(&A, 7);
+        let (back, layer) = Simulation::deserialize_as(&bytes, &A).unwrap();
+        assert_eq!((layer, back.serialize_as(&A, 7)), (7, bytes.clone()));
+        let other_magic = StateFormat {
+            magic: *b"LAYER--B",
+            ..A
+        };
+        let e = Simulation::deserialize_as(&bytes, &other_magic).unwrap_err();
+        assert!(e.to_string().contains("bad magic number"), "{e}");
+        let other_token = StateFormat {
+            token_name: "instantiationToken",
+            token: "{b}",
+            ..A
+        };
+        let e = Simulation::deserialize_as(&bytes, &other_token).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("instantiationToken {a} is not this FMU's instantiationToken {b}"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn every_parameter_kind_and_the_experiment_round_trip() {
+        let a = stepped();
+        let b = Simulation::deserialize_as(&a.serialize_as(&A, 0), &A)
+            .unwrap()
+            .0;
+        assert_eq!(b.params(), a.params());
+        assert_eq!(b.experiment(), a.experiment());
+        assert_eq!(b.rtol(), 1e-7);
+        assert_eq!(b.input_derivative(InputVar::FTipY), -1e-6);
+        assert_eq!(
+            b.integrator().unwrap().state(),
+            a.integrator().unwrap().state()
+        );
+        assert!(b.is_initialized());
+    }
+
+    #[test]
+    fn a_configuring_state_restores_and_initializes() {
+        let mut a = Simulation::with_start_values();
+        a.params_mut().n = 4;
+        a.setup_experiment(Some(1e-5), 1.0, Some(3.0)).unwrap();
+        a.set_input(InputVar::U, 0.7);
+        let bytes = a.serialize_as(&A, 1);
+        let (mut b, _) = Simulation::deserialize_as(&bytes, &A).unwrap();
+        assert!(!b.is_initialized() && b.integrator().is_none());
+        for s in [&mut a, &mut b] {
+            s.initialize().unwrap();
+            s.do_step_at(1.0, 0.5).unwrap();
+        }
+        assert_eq!(a.serialize_as(&A, 3), b.serialize_as(&A, 3));
+    }
+
+    #[test]
+    fn a_parameter_the_model_refuses_is_refused_by_name() {
+        let mut a = stepped();
+        a.params.zeta = -1.0;
+        let e = Simulation::deserialize_as(&a.serialize_as(&A, 0), &A).unwrap_err();
+        assert!(
+            e.to_string().contains("the stored parameters are invalid"),
+            "{e}"
+        );
+        assert!(e.to_string().contains("zeta"), "{e}");
+    }
 }
