@@ -153,3 +153,42 @@ fn logging_off_means_no_log_message_until_set_debug_logging() {
         "fmi3GetFloat64: unknown value reference 99999"
     );
 }
+
+#[test]
+fn a_discarded_step_reports_the_last_good_time_and_a_saved_state_recovers() {
+    // An undamped one-element beam asked to step 10^4 s at once: more solver steps than
+    // one doStep may take (as in the FMI 2.0 discard test).
+    let f = Fmu3::new("discard");
+    assert_eq!(f.set_f64(&[vr("zeta"), vr("U")], &[0.0, 1.0]), fmi3OK);
+    assert_eq!(f.set_i32(&[vr("n")], &[1]), fmi3OK);
+    f.init();
+    assert_eq!(f.do_step(0.0, 0.1), (fmi3OK, 0.1));
+    let (_, mut saved) = f.get_state();
+    let (st, last) = f.do_step(0.1, 1e4);
+    assert_eq!(st, fmi3Discard, "{:?}", f.messages());
+    assert!(last > 0.1 && last < 1e4 + 0.1, "lastSuccessfulTime {last}");
+    let r = f.records();
+    assert_eq!(
+        r.last().map(|x| x.category.as_str()),
+        Some("logStatusDiscard")
+    );
+    // Time is the last good time; no further step from there, but Terminate is allowed.
+    assert_eq!(f.get_f64(&[time_value_reference()]), (fmi3OK, vec![last]));
+    // A saved state brings it back to Step Mode.
+    assert_eq!(f.set_state(saved), fmi3OK);
+    assert_eq!(f.do_step(0.1, 0.1), (fmi3OK, 0.2));
+    assert_eq!(f.free_state(&mut saved), fmi3OK);
+    let (st, _) = f.do_step(0.2, 1e4);
+    assert_eq!(st, fmi3Discard);
+    assert_eq!(f.do_step(last, 0.1).0, fmi3Error);
+    assert!(f
+        .last_message()
+        .ends_with("(state Step Mode after a discarded step)"));
+    assert_eq!(f.reset(), fmi3OK);
+    let g = Fmu3::new("discard-terminate");
+    assert_eq!(g.set_f64(&[vr("zeta"), vr("U")], &[0.0, 1.0]), fmi3OK);
+    assert_eq!(g.set_i32(&[vr("n")], &[1]), fmi3OK);
+    g.init();
+    assert_eq!(g.do_step(0.0, 1e4).0, fmi3Discard);
+    assert_eq!(g.terminate(), fmi3OK);
+}
