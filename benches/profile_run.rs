@@ -10,12 +10,9 @@ use trilayer_fmu::model::Params;
 use trilayer_fmu::simulation::Simulation;
 use trilayer_fmu::variables::InputVar;
 
+/// The default experiment's drive.
 fn square(t: f64) -> f64 {
-    if (t / 5.0 + 1e-9).floor() as i64 % 2 == 0 {
-        1.1
-    } else {
-        -1.1
-    }
+    trilayer_fmu::interface::DEFAULT_EXPERIMENT.u_at(t)
 }
 
 fn main() {

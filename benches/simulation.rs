@@ -1,5 +1,5 @@
-//! Benchmark of the default experiment: a ±1.1 V square wave at 0.1 Hz
-//! starting at +1.1 V, 20 s, rtol 1e-6, for n = 3, 5, 10, 20, 50.
+//! Benchmark of the default experiment (`trilayer_fmu::interface::DEFAULT_EXPERIMENT`: its
+//! square-wave drive, stop time and tolerance) for n = 3, 5, 10, 20, 50.
 //!
 //! `cargo bench --bench simulation` prints, per n, two rows:
 //! - `comm 0.01`: an FMU importer's run, `do_step(0.01)` 2000 times, U set at each step;
@@ -20,21 +20,18 @@
 
 use std::time::Instant;
 
+use trilayer_fmu::interface::DEFAULT_EXPERIMENT;
 use trilayer_fmu::model::{Actuator, Input, Outputs, Params};
 use trilayer_fmu::simulation::Simulation;
 use trilayer_fmu::solver::{OdeSystem, Stats};
 use trilayer_fmu::variables::InputVar;
 
-const T_END: f64 = 20.0;
-const PERIOD: f64 = 10.0;
+const T_END: f64 = DEFAULT_EXPERIMENT.stop_time;
+const PERIOD: f64 = 1.0 / DEFAULT_EXPERIMENT.drive.frequency;
 
-/// ±1.1 V square wave, +1.1 V in the first half period.
+/// The default experiment's drive.
 fn square(t: f64) -> f64 {
-    if (t / (0.5 * PERIOD)).floor() as i64 % 2 == 0 {
-        1.1
-    } else {
-        -1.1
-    }
+    DEFAULT_EXPERIMENT.u_at(t)
 }
 
 #[derive(Clone, Copy)]
@@ -102,7 +99,11 @@ fn median_time(n: usize, mode: Mode) -> (f64, Stats) {
 }
 
 fn table() {
-    println!("Default experiment: ±1.1 V square wave, 0.1 Hz, 20 s, rtol 1e-6 (median wall time);");
+    let e = DEFAULT_EXPERIMENT;
+    println!(
+        "Default experiment: ±{} V square wave, {} Hz, {} s, rtol {:e} (median wall time);",
+        e.drive.amplitude, e.drive.frequency, e.stop_time, e.tolerance
+    );
     println!(
         "`1 kHz sine`: 20 000 do_steps of 1 ms, U = sin(2π t) set before each, outputs read after"
     );

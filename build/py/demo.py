@@ -1,6 +1,7 @@
 """`cargo fmu demo`: run the FMU's default experiment through FMPy and show what it does.
 
-The drive is the paper's: a ±1.1 V square wave at 0.1 Hz for 20 s, output interval 0.01 s.
+The drive is the FMU's default one (trilayer_sweep.default_experiment, from the FMU crate's
+src/interface.rs): the paper's square wave, with the default experiment's stop time and interval.
 Writes into the output folder: results.csv (every output, `name [unit]` headers),
 summary.json (the printed numbers), current.png and tip_angle.png (with the drive U),
 shapes.png (beam shapes at a few instants) and energy.png (the energy split), then prints
@@ -21,11 +22,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from fmpy import read_model_description, simulate_fmu  # noqa: E402
 from trilayer_sweep import piecewise_constant  # noqa: E402
-
-AMPLITUDE = 1.1  # V
-FREQUENCY = 0.1  # Hz
-STOP = 20.0  # s
-INTERVAL = 0.01  # s
+from trilayer_sweep.default_experiment import AMPLITUDE, FREQUENCY, INTERVAL, START, STOP  # noqa: E402
 
 
 def save(fig, path):
@@ -45,17 +42,17 @@ def main():
     outputs = [v.name for v in md.modelVariables if v.causality == "output"]
     units = {v.name: v.unit or (v.declaredType.unit if v.declaredType else None) or "1" for v in md.modelVariables}
     half_period = 0.5 / FREQUENCY
-    switches = np.arange(0.0, STOP - 1e-9, half_period)
+    switches = np.arange(START, STOP - 1e-9, half_period)
     signals = piecewise_constant(
         [(ts, AMPLITUDE if k % 2 == 0 else -AMPLITUDE) for k, ts in enumerate(switches)], stop_time=STOP
     )
     wall = time.perf_counter()
-    r = simulate_fmu(a.fmu, start_time=0.0, stop_time=STOP, output_interval=INTERVAL, input=signals, output=outputs)
+    r = simulate_fmu(a.fmu, start_time=START, stop_time=STOP, output_interval=INTERVAL, input=signals, output=outputs)
     wall = time.perf_counter() - wall
 
     t = r["time"]
     # U held over the step that ended at t (what the FMU saw just before the sample)
-    u = np.where(np.floor(np.maximum(t - 1e-9, 0) / half_period) % 2 == 0, AMPLITUDE, -AMPLITUDE)
+    u = np.where(np.floor(np.maximum(t - START - 1e-9, 0) / half_period) % 2 == 0, AMPLITUDE, -AMPLITUDE)
     # `name [unit]` headers: one header line and numbers only (FMPy's read_csv reads it; so does any CSV reader)
     header = ["time [s]", "U [V]"] + [f"{n} [{units[n]}]" for n in outputs]
     table = np.column_stack([t, u] + [r[n] for n in outputs])
@@ -74,7 +71,7 @@ def main():
     ax.plot(t, 1e3 * r["i"], color="tab:red", label="i")
     ax.set_xlabel("time (s)")
     ax.set_ylabel("current i (mA)", color="tab:red")
-    ax.set_title("Terminal current, ±1.1 V square wave at 0.1 Hz (sampled every 0.01 s)")
+    ax.set_title(f"Terminal current, ±{AMPLITUDE:g} V square wave at {FREQUENCY:g} Hz (sampled every {INTERVAL:g} s)")
     ax.grid(alpha=0.3)
     with_drive(ax)
     save(fig, os.path.join(a.out, "current.png"))
@@ -121,7 +118,7 @@ def main():
     fig.suptitle("Energy split")
     save(fig, os.path.join(a.out, "energy.png"))
 
-    half = int(np.argmin(np.abs(t - 0.5 / FREQUENCY)))
+    half = int(np.argmin(np.abs(t - START - half_period)))
     w_in = r["W_in"][half]
 
     def share(name):
@@ -130,7 +127,7 @@ def main():
     summary = {
         "experiment": f"±{AMPLITUDE} V square wave, {FREQUENCY} Hz, {STOP:g} s, output interval {INTERVAL} s",
         "peak_current_sampled_A": {"max": float(r["i"].max()), "min": float(r["i"].min())},
-        "peak_current_note": "sampled at the output points, 0.01 s after each switch at the earliest",
+        "peak_current_note": f"sampled at the output points, {INTERVAL:g} s after each switch at the earliest",
         "tip_angle_rad": {"min": float(r["theta_tip"].min()), "max": float(r["theta_tip"].max())},
         "first_half_period": {
             "W_in_J": float(w_in),
@@ -148,7 +145,7 @@ def main():
     print(f"TrilayerActuator default experiment (±{AMPLITUDE} V square wave, {FREQUENCY} Hz, {STOP:g} s)")
     print(
         f"  peak current       {1e3 * r['i'].max():+.3f} mA / {1e3 * r['i'].min():+.3f} mA"
-        " (sampled at the 0.01 s output points; right after a switch it is higher: docs/paper-results.md)"
+        f" (sampled at the {INTERVAL:g} s output points; right after a switch it is higher: docs/paper-results.md)"
     )
     print(f"  tip angle range    {r['theta_tip'].min():+.3f} .. {r['theta_tip'].max():+.3f} rad")
     print(

@@ -18,6 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from trilayer_sweep.default_experiment import AMPLITUDE, FREQUENCY  # noqa: E402
 
 
 def read_csv(path):
@@ -45,7 +46,7 @@ def plot_experiment(r, path):
     ax[3].legend(loc="upper left")
     for a in ax:
         a.grid(alpha=0.3)
-    fig.suptitle("TrilayerActuator, default experiment: ±1.1 V square wave at 0.1 Hz")
+    fig.suptitle(f"TrilayerActuator, default experiment: ±{AMPLITUDE:g} V square wave at {FREQUENCY:g} Hz")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

@@ -8,13 +8,48 @@
 //! the step (sample-and-hold), outputs read at `t_{k+1}`. So the FMU run by FMPy with the same input table must give the same
 //! numbers (tests/fmpy/test_reference.py compares them).
 
-use trilayer_fmu::interface::DefaultExperiment;
+use trilayer_fmu::interface::{DefaultExperiment, MODEL_IDENTIFIER};
 use trilayer_fmu::model::Params;
 use trilayer_fmu::simulation::{SimError, Simulation};
 use trilayer_fmu::variables::{self, Causality, InputVar, Slot};
 
+use crate::model_description::fmt_real;
+
 /// Path of the reference result inside the FMU.
 pub const REFERENCE_ENTRY: &str = "extra/reference/default_experiment.csv";
+
+/// The default experiment for the Python side (the tests, the demo, the sweep tool's
+/// defaults), committed inside its package and drift-checked like modelDescription.xml.
+pub const JSON_PATH: &str = "examples/trilayer_sweep/default_experiment.json";
+
+/// The text of [`JSON_PATH`]: every field of `e`, numbers as shortest round-trip text.
+pub fn to_json(e: &DefaultExperiment) -> String {
+    let n = fmt_real;
+    format!(
+        r#"{{
+  "generated": "by cargo fmu codegen from src/interface.rs, do not edit",
+  "model_identifier": "{MODEL_IDENTIFIER}",
+  "start_time": {},
+  "stop_time": {},
+  "step_size": {},
+  "tolerance": {},
+  "drive": {{
+    "input": "U",
+    "waveform": "square",
+    "amplitude": {},
+    "frequency": {},
+    "note": "+amplitude in the first half period, then -amplitude; the tip force is 0"
+  }}
+}}
+"#,
+        n(e.start_time),
+        n(e.stop_time),
+        n(e.step_size),
+        n(e.tolerance),
+        n(e.drive.amplitude),
+        n(e.drive.frequency),
+    )
+}
 
 /// The communication points of `e`, as FMPy computes them: `start + k·interval`, the last
 /// one cut to (or equal within `math.isclose`) the stop time.

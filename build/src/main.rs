@@ -20,8 +20,8 @@ commands:
   inspect PLATFORM FILE
                     check a built library as `package` does (exports, stripping, linked
                     libraries; for darwin64 slices, install name, minimum macOS, signature)
-  codegen [--check] write (or check) modelDescription/modelDescription.xml and the
-                    README's variable table from src/variables.rs
+  codegen [--check] write (or check) the generated files: modelDescription.xml, the
+                    README's variable table, examples/trilayer_sweep/default_experiment.json
   bench             cargo bench --bench simulation and the Python benchmarks";
 
 /// `cargo fmu inspect PLATFORM FILE`.

@@ -1,5 +1,5 @@
-"""Benchmark: runs per second of the 0.1 Hz experiment (2.2 Vpp square wave, 20 s), serial
-in this process against a Dask LocalCluster (or a given scheduler).
+"""Benchmark: runs per second of the FMU's default experiment (its square-wave drive, from
+``default_experiment``), serial in this process against a Dask LocalCluster (or a given scheduler).
 
 Both sides are warmed up first (FMU extracted and instantiated, one run done), so the
 numbers are the steady rate a long study sees; cluster start-up is reported separately.
@@ -12,13 +12,14 @@ import os
 import statistics
 import time
 
+from .default_experiment import STOP
 from .drive import Drive
 from .fmu import FmuRunner, RunSpec
 from .study import close_client, make_client, register_fmu, run_dask
 
 
 def experiment(run_id: int = 0) -> RunSpec:
-    return RunSpec(drive=Drive("square", vpp=2.2, freq=0.1), t_end=20.0, run_id=run_id)
+    return RunSpec(drive=Drive("square"), t_end=STOP, run_id=run_id)
 
 
 def bench(
@@ -79,7 +80,7 @@ def bench(
         close_client(client)
 
     out(
-        f"0.1 Hz experiment (square 2.2 Vpp, 20 s, {res['n_steps']} communication steps), "
+        f"default experiment ({Drive('square').describe()}, {STOP:g} s, {res['n_steps']} communication steps), "
         f"{runs} runs x {repeats} repeats, median:"
     )
     out(

@@ -62,8 +62,10 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument(
         "--waveform", default="square", choices=[w for w in WAVEFORMS], help="drive waveform (default square)"
     )
-    r.add_argument("--vpp", type=float, default=2.2, help="drive peak-to-peak voltage, V (default 2.2)")
-    r.add_argument("--freq", type=float, default=0.1, help="drive frequency, Hz (default 0.1)")
+    r.add_argument(
+        "--vpp", type=float, default=Drive.vpp, help=f"drive peak-to-peak voltage, V (default {Drive.vpp:g})"
+    )
+    r.add_argument("--freq", type=float, default=Drive.freq, help=f"drive frequency, Hz (default {Drive.freq:g})")
     r.add_argument(
         "--settle",
         type=float,

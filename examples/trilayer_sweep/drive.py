@@ -22,6 +22,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .default_experiment import AMPLITUDE, FREQUENCY
+
 WAVEFORMS = ("square", "sine", "triangle", "step", "ramp", "hold")
 
 
@@ -37,8 +39,8 @@ class Drive:
     """
 
     waveform: str = "square"
-    vpp: float = 2.2
-    freq: float = 0.1
+    vpp: float = 2 * AMPLITUDE
+    freq: float = FREQUENCY
     offset: float = 0.0
     t0: float = 0.0
 

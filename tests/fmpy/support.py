@@ -11,15 +11,10 @@ import pathlib
 import numpy as np
 from fmpy.fmi2 import FMU2Slave
 from trilayer_sweep import fmi_log
+from trilayer_sweep.default_experiment import AMPLITUDE, FREQUENCY, INTERVAL, STOP  # noqa: F401
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU = pathlib.Path(os.environ.get("TRILAYER_FMU", ROOT / "target" / "fmu" / "TrilayerActuator.fmu"))
-
-# The default experiment (modelDescription's DefaultExperiment and build/src/experiment.rs).
-AMPLITUDE = 1.1
-FREQUENCY = 0.1
-STOP = 20.0
-INTERVAL = 0.01
 
 
 # ---- the recording logger: the process's one FMI logger (trilayer_sweep.fmi_log), with every

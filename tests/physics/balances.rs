@@ -1,19 +1,17 @@
 //! Energy balances of docs/model.md §6 to solver accuracy, and convergence of the outputs
 //! with the tolerance.
 
+use trilayer_fmu::interface::DEFAULT_EXPERIMENT;
 use trilayer_fmu::model::{Outputs, Params};
 use trilayer_fmu::simulation::Simulation;
 use trilayer_fmu::variables::InputVar;
 
+/// The default drive.
 fn square(t: f64) -> f64 {
-    if (t / 5.0 + 1e-9).floor() as i64 % 2 == 0 {
-        1.1
-    } else {
-        -1.1
-    }
+    DEFAULT_EXPERIMENT.u_at(t)
 }
 
-/// ±1.1 V, 0.1 Hz square wave from +1.1 V, sampled after every communication step.
+/// The default experiment's square wave, sampled after every communication step.
 fn run(params: Params, rtol: f64, h: f64, t_end: f64, mut sample: impl FnMut(&Outputs)) {
     let mut sim = Simulation::new(params, rtol, 0.0).unwrap();
     let steps = (t_end / h).round() as usize;

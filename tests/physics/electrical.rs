@@ -105,11 +105,7 @@ fn paper_square_wave_matches_model_md_section_9() {
     let h = 0.005;
     for k in 0..4000 {
         let t = k as f64 * h;
-        let u = if (t / 5.0 + 1e-9).floor() as i64 % 2 == 0 {
-            1.1
-        } else {
-            -1.1
-        };
+        let u = trilayer_fmu::interface::DEFAULT_EXPERIMENT.u_at(t);
         sim.set_input(InputVar::U, u);
         let o = sim.outputs();
         i_lo = i_lo.min(o.i);

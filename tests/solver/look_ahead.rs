@@ -228,13 +228,9 @@ fn a_restored_look_ahead_continues_bit_for_bit() {
 
 const T_END: f64 = 20.0;
 
-/// ±1.1 V square wave at 0.1 Hz, +1.1 V first (the default experiment).
+/// The default experiment's drive.
 fn square(t: f64) -> f64 {
-    if (t / 5.0 + 1e-9).floor() as i64 % 2 == 0 {
-        1.1
-    } else {
-        -1.1
-    }
+    trilayer_fmu::interface::DEFAULT_EXPERIMENT.u_at(t)
 }
 
 fn picks(o: &Outputs) -> [f64; 8] {

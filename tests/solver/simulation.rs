@@ -6,12 +6,9 @@ use trilayer_fmu::model::Params;
 use trilayer_fmu::simulation::{SimError, Simulation};
 use trilayer_fmu::variables::InputVar;
 
+/// The default experiment's drive.
 fn square(t: f64) -> f64 {
-    if (t / 5.0).floor() as i64 % 2 == 0 {
-        1.1
-    } else {
-        -1.1
-    }
+    trilayer_fmu::interface::DEFAULT_EXPERIMENT.u_at(t)
 }
 
 fn out_bits(sim: &Simulation) -> Vec<u64> {

@@ -5,7 +5,10 @@ pub mod test;
 
 use crate::platforms::Platform;
 use crate::process::{banner, cargo, run};
-use crate::{model_description, read_text, readme, repo_root, venv, write_file, Error, Result};
+use crate::{
+    experiment, model_description, read_text, readme, repo_root, venv, write_file, Error, Result,
+};
+use trilayer_fmu::interface::DEFAULT_EXPERIMENT;
 
 /// A short diff-ish description of how `old` differs from `new`: the first differing lines.
 pub fn first_difference(old: &str, new: &str) -> String {
@@ -48,10 +51,16 @@ pub fn generated_files() -> Result<Vec<(&'static str, String)>> {
     Ok(vec![
         (model_description::PATH, model_description::generate()),
         (readme::PATH, readme_new),
+        (
+            experiment::JSON_PATH,
+            experiment::to_json(&DEFAULT_EXPERIMENT),
+        ),
     ])
 }
 
-/// `cargo fmu codegen [--check]`.
+/// `cargo fmu codegen [--check]`: write the generated files, or (`check`) fail naming every
+/// one that differs from what the sources give. The one drift check: `cargo fmu test` and
+/// `cargo fmu package` run it too.
 pub fn codegen(check: bool) -> Result<()> {
     let root = repo_root();
     let mut stale = Vec::new();
@@ -62,7 +71,7 @@ pub fn codegen(check: bool) -> Result<()> {
             eprintln!("    {rel}: up to date");
         } else if check {
             stale.push(format!(
-                "{rel} differs from what src/variables.rs gives:\n{}",
+                "{rel} differs from what src/variables.rs and src/interface.rs give:\n{}",
                 { first_difference(&have, &want) }
             ));
         } else {

@@ -79,16 +79,9 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
     let root = repo_root();
     let (libraries, summary) = libraries(platforms)?;
 
-    banner("modelDescription.xml from src/variables.rs");
+    banner("the generated files are up to date (codegen --check)");
+    super::codegen(true)?;
     let md = model_description::generate();
-    let committed = root.join(model_description::PATH);
-    if std::fs::read_to_string(&committed).ok().as_deref() != Some(md.as_str()) {
-        write_file(&committed, &md)?;
-        eprintln!(
-            "    {} was stale: rewritten (commit it)",
-            model_description::PATH
-        );
-    }
 
     banner("reference result of the default experiment (safe core, no FMI)");
     let t0 = Instant::now();
