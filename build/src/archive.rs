@@ -2,11 +2,11 @@
 //! deflate only, no zip64 (version needed to extract ≤ 2.0), no links, no directory
 //! entries, a fixed modification time so that the same inputs give the same bytes.
 
-use std::io::{Cursor, Write};
+use std::io::{Cursor, Read, Write};
 use std::path::Path;
 
 use zip::write::SimpleFileOptions;
-use zip::{CompressionMethod, DateTime, ZipWriter};
+use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
 use crate::{write_file, Error, Result};
 
@@ -67,47 +67,72 @@ pub fn write_fmu(path: &Path, entries: &[Entry]) -> Result<()> {
     write_file(path, bytes)
 }
 
-/// The central-directory facts FMI cares about, read back from zip bytes: (name,
-/// compression method, version needed to extract). Parsed by hand so that the check does
-/// not trust the writer.
-pub fn central_directory(bytes: &[u8]) -> Result<Vec<(String, u16, u16)>> {
-    let bad = |m: &str| Error::Check(format!("zip: {m}"));
-    let u16_at = |o: usize| -> Result<u16> {
-        bytes
-            .get(o..o + 2)
-            .map(|b| u16::from_le_bytes([b[0], b[1]]))
-            .ok_or_else(|| bad("truncated"))
-    };
-    let u32_at = |o: usize| -> Result<u32> {
-        bytes
-            .get(o..o + 4)
-            .map(|b| u32::from_le_bytes([b[0], b[1], b[2], b[3]]))
-            .ok_or_else(|| bad("truncated"))
-    };
-    // End of central directory record: signature 0x06054b50, at least 22 bytes from the end.
-    let eocd = (0..bytes.len().saturating_sub(21))
-        .rev()
-        .find(|&o| u32_at(o).ok() == Some(0x0605_4b50))
-        .ok_or_else(|| bad("no end-of-central-directory record"))?;
-    let count = u16_at(eocd + 10)? as usize;
-    let mut o = u32_at(eocd + 16)? as usize;
-    let mut out = Vec::with_capacity(count);
-    for _ in 0..count {
-        if u32_at(o)? != 0x0201_4b50 {
-            return Err(bad("bad central directory header"));
-        }
-        let needed = u16_at(o + 6)?;
-        let method = u16_at(o + 10)?;
-        let n = u16_at(o + 28)? as usize;
-        let m = u16_at(o + 30)? as usize;
-        let k = u16_at(o + 32)? as usize;
-        let name = bytes
-            .get(o + 46..o + 46 + n)
-            .ok_or_else(|| bad("truncated name"))?;
-        out.push((String::from_utf8_lossy(name).into_owned(), method, needed));
-        o += 46 + n + m + k;
+/// Read the archive back with `zip::ZipArchive` and check it against `entries` and FMI 2.0
+/// §2.3: the same files in the same order, each a plain file (no directory, no link, not
+/// encrypted) with an allowed name, stored or deflated, no zip64 anywhere (so version
+/// needed to extract ≤ 2.0), and contents equal to what was written (the reader checks
+/// each CRC-32 too).
+pub fn verify(bytes: &[u8], entries: &[Entry]) -> Result<()> {
+    let fail = |m: String| Error::Check(format!("the FMU zip: {m}"));
+    let mut zip = ZipArchive::new(Cursor::new(bytes)).map_err(|e| fail(e.to_string()))?;
+    if zip.zip64_comment().is_some() {
+        return Err(fail("has a zip64 end-of-central-directory record".into()));
     }
-    Ok(out)
+    if zip.len() != entries.len() {
+        return Err(fail(format!(
+            "{} entries, {} written",
+            zip.len(),
+            entries.len()
+        )));
+    }
+    for (k, want) in entries.iter().enumerate() {
+        let mut f = zip.by_index(k).map_err(|e| fail(e.to_string()))?;
+        let name = f.name().to_string();
+        if name != want.name {
+            return Err(fail(format!(
+                "entry {k} is {name:?}, {:?} written",
+                want.name
+            )));
+        }
+        if let Some(why) = check_name(&name) {
+            return Err(fail(format!("entry {name:?} {why}")));
+        }
+        if !f.is_file() || f.encrypted() {
+            return Err(fail(format!("{name} is not a plain file")));
+        }
+        if !matches!(
+            f.compression(),
+            CompressionMethod::Stored | CompressionMethod::Deflated
+        ) {
+            return Err(fail(format!(
+                "{name}: compression {} (only store/deflate allowed)",
+                f.compression()
+            )));
+        }
+        if has_zip64_field(f.extra_data().unwrap_or_default()) {
+            return Err(fail(format!("{name} has a zip64 extra field")));
+        }
+        let mut data = Vec::with_capacity(want.data.len());
+        f.read_to_end(&mut data)
+            .map_err(|e| fail(format!("{name}: {e}")))?;
+        if data != want.data {
+            return Err(fail(format!("{name} reads back other bytes than written")));
+        }
+    }
+    Ok(())
+}
+
+/// Whether an extra-field block (id, size, data records) holds the zip64 field (id 1).
+fn has_zip64_field(mut extra: &[u8]) -> bool {
+    while let [a, b, c, d, rest @ ..] = extra {
+        if u16::from_le_bytes([*a, *b]) == 0x0001 {
+            return true;
+        }
+        extra = rest
+            .get(usize::from(u16::from_le_bytes([*c, *d]))..)
+            .unwrap_or_default();
+    }
+    false
 }
 
 #[cfg(test)]
@@ -141,14 +166,30 @@ mod tests {
         let a = zip_bytes(&entries).unwrap();
         let b = zip_bytes(&entries).unwrap();
         assert_eq!(a, b, "same inputs, same bytes");
-        let cd = central_directory(&a).unwrap();
-        assert_eq!(cd.len(), 2);
-        for (name, method, needed) in cd {
-            assert_eq!(method, 8, "{name}: deflate");
-            assert!(
-                needed <= 20,
-                "{name}: version needed {needed} > 2.0 (zip64?)"
+        verify(&a, &entries).unwrap();
+        let mut zip = ZipArchive::new(Cursor::new(&a)).unwrap();
+        for k in 0..2 {
+            assert_eq!(
+                zip.by_index(k).unwrap().compression(),
+                CompressionMethod::Deflated
             );
         }
+    }
+
+    #[test]
+    fn verify_refuses_what_was_not_written() {
+        let entry = |name: &str, data: &[u8]| Entry {
+            name: name.into(),
+            data: data.to_vec(),
+            executable: false,
+        };
+        let bytes = zip_bytes(&[entry("a.txt", b"one")]).unwrap();
+        let e = verify(&bytes, &[entry("a.txt", b"two")]).unwrap_err();
+        assert!(e.to_string().contains("other bytes"), "{e}");
+        let e = verify(&bytes, &[entry("b.txt", b"one")]).unwrap_err();
+        assert!(e.to_string().contains("\"b.txt\" written"), "{e}");
+        assert!(verify(b"not a zip", &[]).is_err());
+        assert!(has_zip64_field(&[9, 0, 1, 0, 7, 1, 0, 0, 0]));
+        assert!(!has_zip64_field(&[9, 0, 1, 0, 7, 2, 0, 0, 0]));
     }
 }

@@ -33,7 +33,8 @@ static ROWS: &[Row] = &[
 
     // ---- outputs: dependencies, name, unit, display unit, description
     output(O::I, FROM_U, "i", "A", "mA", "Terminal current"),
-    output(O::ThetaTip, STATE, "theta_tip", "rad", "deg", "Tip angle (absolute angle of the last rigid element)"),
+    output(O::ThetaTip, STATE, "theta_tip", "rad", "deg",
+        "Tip angle (absolute angle of the last rigid element)"),
     output(O::XTip, STATE, "x_tip", "m", "mm", "Tip position, x (clamp frame)"),
     output(O::YTip, STATE, "y_tip", "m", "mm", "Tip position, y (clamp frame)"),
     output(O::Q, ZERO, "Q", "C", "uC", "Total charge of the cells"),
@@ -41,7 +42,8 @@ static ROWS: &[Row] = &[
     output(O::WIn, ZERO, "W_in", "J", "mJ", "Electrical energy put in, integral of U*i"),
     output(O::WJoule, ZERO, "W_joule", "J", "mJ", "Energy dissipated in the SPE and rail resistances"),
     output(O::EEl, ZERO, "E_el", "J", "mJ", "Electrical energy stored in the cells"),
-    output(O::WAct, ZERO, "W_act", "J", "nJ", "Energy converted from electrical to mechanical (actuation moments)"),
+    output(O::WAct, ZERO, "W_act", "J", "nJ",
+        "Energy converted from electrical to mechanical (actuation moments)"),
     output(O::WExt, ZERO, "W_ext", "J", "nJ", "Work of the external tip force"),
     output(O::EKin, ZERO, "E_kin", "J", "nJ", "Kinetic energy"),
     output(O::EPot, ZERO, "E_pot", "J", "nJ", "Elastic energy of the joints"),
@@ -215,15 +217,22 @@ impl Row {
             ),
             None => (self.name.to_string(), self.description.to_string()),
         };
-        use {Causality as Ca, Initial as In, Start as St, VarType as Ty, Variability as Va};
+        use {Causality as Ca, Initial as In, VarType as Ty, Variability as Va};
         #[rustfmt::skip]
-        let (ty, causality, variability, initial, start) = match slot {
-            Slot::Input(_) => (Ty::Real, Ca::Input, Va::Continuous, None, Some(St::Real(0.0))),
-            Slot::Output(_) => (Ty::Real, Ca::Output, Va::Continuous, Some(In::Calculated), None),
-            Slot::Calculated(_) => (Ty::Real, Ca::CalculatedParameter, Va::Fixed, Some(In::Calculated), None),
-            Slot::RealParam { get, .. } => (Ty::Real, Ca::Parameter, Va::Fixed, Some(In::Exact), Some(St::Real(get(defaults)))),
-            Slot::IntParam { get, .. } => (Ty::Integer, Ca::Parameter, Va::Fixed, Some(In::Exact), Some(St::Integer(get(defaults)))),
-            Slot::BoolParam { get, .. } => (Ty::Boolean, Ca::Parameter, Va::Fixed, Some(In::Exact), Some(St::Boolean(get(defaults)))),
+        let (ty, causality, variability, initial) = match slot {
+            Slot::Input(_) => (Ty::Real, Ca::Input, Va::Continuous, None),
+            Slot::Output(_) => (Ty::Real, Ca::Output, Va::Continuous, Some(In::Calculated)),
+            Slot::Calculated(_) => (Ty::Real, Ca::CalculatedParameter, Va::Fixed, Some(In::Calculated)),
+            Slot::RealParam { .. } => (Ty::Real, Ca::Parameter, Va::Fixed, Some(In::Exact)),
+            Slot::IntParam { .. } => (Ty::Integer, Ca::Parameter, Va::Fixed, Some(In::Exact)),
+            Slot::BoolParam { .. } => (Ty::Boolean, Ca::Parameter, Va::Fixed, Some(In::Exact)),
+        };
+        let start = match slot {
+            Slot::Input(_) => Some(Start::Real(0.0)),
+            Slot::RealParam { get, .. } => Some(Start::Real(get(defaults))),
+            Slot::IntParam { get, .. } => Some(Start::Integer(get(defaults))),
+            Slot::BoolParam { get, .. } => Some(Start::Boolean(get(defaults))),
+            Slot::Output(_) | Slot::Calculated(_) => None,
         };
         let deps = match self.kind {
             Kind::Output(_, d) | Kind::Stations(_, d) => d,

@@ -6,9 +6,11 @@
  *
  * usage: fmi2_driver LIBRARY GUID INPUT_VR OUTPUT_VR[,OUTPUT_VR...]
  *
- * The experiment is the FMU's default one: 0 to 20 s in steps of 0.01 s (2000 doSteps),
- * the input a +-1.1 V square wave at 0.1 Hz starting at +1.1 V, set at each communication
- * point t_k = k * 0.01 and held over the step, as FMPy's simulate_fmu drives it.
+ * The experiment is the FMU's default one (trilayer_fmu::interface::DEFAULT_EXPERIMENT),
+ * given at compile time by build/src/platforms/driver.rs as -DSTOP_TIME=... -DSTEP_SIZE=...
+ * -DSTEPS=... -DTOLERANCE=... -DAMPLITUDE=... -DFREQUENCY=...: the input a square wave,
+ * +AMPLITUDE in the first half period, set at each communication point t_k = k * STEP_SIZE
+ * and held over the step, as FMPy's simulate_fmu drives it.
  *
  * Exit status: 0 when every call returned fmi2OK and the replays are bit-identical,
  * 1 otherwise (the reason is printed on stderr). */
@@ -117,11 +119,10 @@ static struct {
     DeSerializeFMUstate deserialize;
 } fmi;
 
-#define STOP_TIME 20.0
-#define STEP_SIZE 0.01
-#define STEPS 2000
-#define AMPLITUDE 1.1
-#define FREQUENCY 0.1
+#if !defined(STOP_TIME) || !defined(STEP_SIZE) || !defined(STEPS) || !defined(TOLERANCE) || \
+    !defined(AMPLITUDE) || !defined(FREQUENCY)
+#error "compile with the default experiment's -D definitions (build/src/platforms/driver.rs)"
+#endif
 #define MAX_OUTPUTS 256
 
 static fmi2ValueReference input_vr;
@@ -185,7 +186,7 @@ static fmi2Component start(const char *name, const char *guid) {
         fprintf(stderr, "fmi2_driver: fmi2Instantiate returned NULL\n");
         exit(1);
     }
-    CHECK(fmi.setup_experiment(c, 1, 1e-6, 0.0, 1, STOP_TIME), "fmi2SetupExperiment");
+    CHECK(fmi.setup_experiment(c, 1, TOLERANCE, 0.0, 1, STOP_TIME), "fmi2SetupExperiment");
     CHECK(fmi.enter_initialization(c), "fmi2EnterInitializationMode");
     CHECK(fmi.exit_initialization(c), "fmi2ExitInitializationMode");
     return c;

@@ -152,21 +152,7 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
 
     banner("checking the zip layout and validating with FMPy (fmpy.validate_fmu)");
     let bytes = read_bytes(&fmu)?;
-    for (name, method, needed) in archive::central_directory(&bytes)? {
-        if let Some(why) = archive::check_name(&name) {
-            return Err(Error::Check(format!("zip entry {name:?} {why}")));
-        }
-        if method != 0 && method != 8 {
-            return Err(Error::Check(format!(
-                "zip entry {name}: compression method {method} (only store/deflate allowed)"
-            )));
-        }
-        if needed > 20 {
-            return Err(Error::Check(format!(
-                "zip entry {name}: version needed {needed} > 2.0 (zip64?)"
-            )));
-        }
-    }
+    archive::verify(&bytes, &entries)?;
     run(std::process::Command::new(&python)
         .current_dir(&root)
         .arg(root.join("build/py/validate.py"))

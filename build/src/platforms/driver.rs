@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use trilayer_fmu::interface::DEFAULT_EXPERIMENT;
 use trilayer_fmu::variables::{self, Causality, VarType};
 
 use super::toolchain::find_program;
@@ -65,7 +66,9 @@ fn compile(platform: Platform) -> Result<PathBuf> {
     })?;
     let mut c = Command::new(cc);
     c.current_dir(crate::repo_root())
-        .args(["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror", "-o"])
+        .args(["-std=c11", "-O2", "-Wall", "-Wextra", "-Werror"])
+        .args(experiment_defines())
+        .arg("-o")
         .arg(&exe)
         .arg(SOURCE);
     if platform != Platform::Win64 {
@@ -73,6 +76,21 @@ fn compile(platform: Platform) -> Result<PathBuf> {
     }
     run(&mut c)?;
     Ok(exe)
+}
+
+/// The default experiment as C definitions (`{:?}` prints a double with its point or exponent).
+fn experiment_defines() -> Vec<String> {
+    let e = DEFAULT_EXPERIMENT;
+    assert_eq!(e.start_time, 0.0, "the C driver starts at t = 0");
+    let steps = ((e.stop_time - e.start_time) / e.step_size).round();
+    vec![
+        format!("-DSTOP_TIME={:?}", e.stop_time),
+        format!("-DSTEP_SIZE={:?}", e.step_size),
+        format!("-DSTEPS={steps}"),
+        format!("-DTOLERANCE={:?}", e.tolerance),
+        format!("-DAMPLITUDE={:?}", e.drive.amplitude),
+        format!("-DFREQUENCY={:?}", e.drive.frequency),
+    ]
 }
 
 /// The driver's arguments after the library: GUID, the input `U`, every Real output.
@@ -154,6 +172,23 @@ mod tests {
             first_difference("a", "a\nb"),
             Some((2, "<end>".into(), "b".into()))
         );
+    }
+
+    #[test]
+    fn the_driver_is_compiled_with_the_default_experiment() {
+        let e = DEFAULT_EXPERIMENT;
+        let value = |name: &str| -> f64 {
+            let prefix = format!("-D{name}=");
+            let d = experiment_defines();
+            let v = d.iter().find_map(|d| d.strip_prefix(&prefix));
+            v.and_then(|v| v.parse().ok()).unwrap_or(f64::NAN)
+        };
+        assert_eq!(value("STOP_TIME"), e.stop_time);
+        assert_eq!(value("STEP_SIZE"), e.step_size);
+        assert_eq!(value("STEPS") * e.step_size, e.stop_time);
+        assert_eq!(value("TOLERANCE"), e.tolerance);
+        assert_eq!(value("AMPLITUDE"), e.drive.amplitude);
+        assert_eq!(value("FREQUENCY"), e.drive.frequency);
     }
 
     #[test]
