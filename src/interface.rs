@@ -1,11 +1,12 @@
-//! The FMU's interface facts beside its variables ([`crate::variables`]): the model
-//! identifier and version, the Co-Simulation capabilities, the initial-value dependencies
-//! of the outputs, and the default experiment with the drive that makes it one.
+//! The FMU's interface facts beside its variables ([`crate::variables`], which also holds
+//! each output's feed-through and initial-value dependencies): the model identifier and
+//! version, the Co-Simulation capabilities, and the default experiment with the drive that
+//! makes it one.
 //!
 //! Each fact is written here once. The FMI layer decides from [`CAPABILITIES`] what it
-//! refuses; `fmu-build` renders everything into modelDescription.xml and
-//! modelDescription/default_experiment.json (the Python side reads that file); the benches
-//! and tests drive the model with [`DEFAULT_EXPERIMENT`].
+//! refuses (`src/fmi2/capabilities.rs`); `fmu-build` renders everything into
+//! modelDescription.xml and examples/trilayer_sweep/default_experiment.json (the Python
+//! side reads that file); the benches and tests drive the model with [`DEFAULT_EXPERIMENT`].
 
 #![forbid(unsafe_code)]
 
@@ -47,7 +48,7 @@ pub struct Capabilities {
 
 /// What this FMU can do. The FMI layer refuses every call a `false` (or an order of 0)
 /// here stands for, naming the attribute; a `true` without an implementation behind it
-/// does not compile (`src/fmi2/dispatch.rs`).
+/// does not compile (`src/fmi2/capabilities.rs`).
 pub const CAPABILITIES: Capabilities = Capabilities {
     can_handle_variable_communication_step_size: true,
     can_interpolate_inputs: true,

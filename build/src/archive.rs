@@ -8,6 +8,7 @@ use std::path::Path;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipArchive, ZipWriter};
 
+use crate::model_description::GENERATION_DATE_AND_TIME;
 use crate::{write_file, Error, Result};
 
 /// One file of the archive.
@@ -39,9 +40,7 @@ pub fn check_name(name: &str) -> Option<&'static str> {
 /// The zip bytes of `entries`, in the given order.
 pub fn zip_bytes(entries: &[Entry]) -> Result<Vec<u8>> {
     let fail = |e: zip::result::ZipError| Error::Check(format!("writing the FMU zip: {e}"));
-    // DOS time of 2026-12-14 00:00 (the modelDescription's generationDateAndTime).
-    let time = DateTime::from_date_and_time(2026, 12, 14, 0, 0, 0)
-        .map_err(|e| Error::Check(format!("zip time: {e}")))?;
+    let time = zip_time(GENERATION_DATE_AND_TIME)?;
     let mut zip = ZipWriter::new(Cursor::new(Vec::new()));
     for e in entries {
         if let Some(why) = check_name(&e.name) {
@@ -59,6 +58,27 @@ pub fn zip_bytes(entries: &[Entry]) -> Result<Vec<u8>> {
         })?;
     }
     Ok(zip.finish().map_err(fail)?.into_inner())
+}
+
+/// The entries' modification time: `YYYY-MM-DDThh:mm:ssZ` (the modelDescription's
+/// generationDateAndTime) as a zip (DOS) time.
+fn zip_time(iso: &str) -> Result<DateTime> {
+    let bad = || Error::Check(format!("zip time: {iso:?} is not YYYY-MM-DDThh:mm:ssZ"));
+    let field = |at: usize, len: usize| -> Result<u16> {
+        iso.get(at..at + len)
+            .and_then(|s| s.parse().ok())
+            .ok_or_else(bad)
+    };
+    let small = |at: usize| field(at, 2).map(|x| x as u8);
+    DateTime::from_date_and_time(
+        field(0, 4)?,
+        small(5)?,
+        small(8)?,
+        small(11)?,
+        small(14)?,
+        small(17)?,
+    )
+    .map_err(|e| Error::Check(format!("zip time {iso:?}: {e}")))
 }
 
 /// Write the archive to `path`.
@@ -174,6 +194,15 @@ mod tests {
                 CompressionMethod::Deflated
             );
         }
+    }
+
+    #[test]
+    fn the_zip_time_is_the_generation_time() {
+        let t = zip_time("2026-12-14T00:00:00Z").unwrap();
+        assert_eq!((t.year(), t.month(), t.day(), t.hour()), (2026, 12, 14, 0));
+        assert!(zip_time("2026-13-14T00:00:00Z").is_err());
+        assert!(zip_time("yesterday").is_err());
+        zip_time(GENERATION_DATE_AND_TIME).unwrap();
     }
 
     #[test]

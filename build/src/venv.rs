@@ -15,6 +15,8 @@ use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use trilayer_fmu::fnv::fnv1a64;
+
 use crate::process::{banner, run};
 use crate::{read_text, repo_root, write_file, Error, Result};
 
@@ -170,16 +172,6 @@ pub fn base_interpreter() -> (OsString, bool) {
         Some(p) if !p.is_empty() => (p, true),
         _ => ("python3".into(), false),
     }
-}
-
-/// FNV-1a, 64 bit: stable across Rust versions (unlike `DefaultHasher`).
-pub fn fnv1a(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
 }
 
 impl Venv {
@@ -356,7 +348,7 @@ impl Venv {
         let mut stale = Vec::new();
         for lock in locks {
             let text = read_text(&root.join(lock.file))?;
-            let want = format!("{tag}{:016x}\n", fnv1a(text.as_bytes()));
+            let want = format!("{tag}{:016x}\n", fnv1a64(text.as_bytes()));
             let have = std::fs::read_to_string(self.stamp_path(lock.name)).unwrap_or_default();
             if have != want {
                 stale.push((lock, want, pinned(&text).len()));
@@ -382,7 +374,7 @@ impl Venv {
         let meta = root.join(EDITABLE).join("pyproject.toml");
         let editable_want = if editable && meta.is_file() {
             let text = read_text(&meta)?;
-            Some(format!("{tag}{:016x}\n", fnv1a(text.as_bytes())))
+            Some(format!("{tag}{:016x}\n", fnv1a64(text.as_bytes())))
         } else {
             None
         };

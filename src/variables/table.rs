@@ -3,8 +3,8 @@
 //!
 //! A row is one variable or an array of them (`name[k]`, with `{k}` in the description
 //! replaced by k). Type, causality, variability and `initial` follow from the row's kind;
-//! a parameter's start value is its `Params::default()`; an output reads its [`OutputId`]
-//! of `Outputs`, a calculated parameter its [`ConstantId`] of `Constants`. A unit or
+//! a parameter's start value is its `Params::default()`; an output reads its `OutputId`
+//! of `Outputs`, a calculated parameter its `ConstantId` of `Constants`. A unit or
 //! display unit of `""` means none.
 
 use super::{Causality, Initial, InputVar, Slot, Start, VarType, Variability, Variable};
