@@ -2,7 +2,7 @@
 //! variable and parameter (from the table), and the default experiment with its plot.
 
 use quick_xml::escape::escape;
-use trilayer_fmu::interface::{DefaultExperiment, LICENSE};
+use trilayer_fmu::interface::{DefaultExperiment, LICENSE, MODEL_IDENTIFIER};
 use trilayer_fmu::variables::{self, Causality, Start, Variable};
 
 use crate::experiment::REFERENCE_ENTRY;
@@ -168,7 +168,7 @@ alt=\"Default experiment: voltage, current, tip angle and energies\" width=\"800
         fmt_real(e.drive.frequency),
         fmt_real(e.drive.amplitude),
     ));
-    s.push_str(&fmpy_snippet_html());
+    s.push_str(&fmpy_snippet_html(e));
     s.push_str("<h2>Log categories</h2>\n<ul>\n");
     for (name, d) in LOG_CATEGORIES {
         s.push_str(&format!("<li><code>{name}</code>: {}</li>\n", esc(d)));
@@ -179,9 +179,8 @@ alt=\"Default experiment: voltage, current, tip angle and energies\" width=\"800
     s
 }
 
-/// The Python example of the page (run as written by tests/fmpy/test_docs_snippets.py, in a
-/// directory holding the FMU). Self-contained: a user of the FMU has FMPy, not this project.
-pub const FMPY_SNIPPET: &str = r#"import numpy as np
+/// The helper of the page's Python example; [`fmpy_snippet`] adds the default experiment.
+const FMPY_STEP_TABLE: &str = r#"import numpy as np
 from fmpy import simulate_fmu
 
 
@@ -197,15 +196,31 @@ def step_table(points, stop_time):
     rows.append((stop_time, points[-1][1]))
     dtype = [("time", float), ("U", float), ("F_tip_x", float), ("F_tip_y", float)]
     return np.array([(t, u, 0.0, 0.0) for t, u in rows], dtype=dtype)
-
-
-# the default experiment: a +-1.1 V square wave at 0.1 Hz, starting at +1.1 V
-signals = step_table([(0, 1.1), (5, -1.1), (10, 1.1), (15, -1.1)], stop_time=20)
-res = simulate_fmu("TrilayerActuator.fmu", stop_time=20, output_interval=0.01, input=signals)
-print(res["theta_tip"].min(), res["theta_tip"].max())  # tip angle, rad
 "#;
 
-fn fmpy_snippet_html() -> String {
+/// The Python example of the page (run as written by tests/fmpy/test_docs_snippets.py, in a
+/// directory holding the FMU): the default experiment `e` through FMPy. Self-contained: a
+/// user of the FMU has FMPy, not this project.
+pub fn fmpy_snippet(e: &DefaultExperiment) -> String {
+    let half = e.drive.half_period();
+    let points: Vec<String> = (0u32..)
+        .map(|k| e.start_time + f64::from(k) * half)
+        .take_while(|&t| t < e.stop_time)
+        .map(|t| format!("({}, {})", fmt_real(t), fmt_real(e.u_at(t))))
+        .collect();
+    let (a, stop) = (fmt_real(e.drive.amplitude), fmt_real(e.stop_time));
+    format!(
+        "{FMPY_STEP_TABLE}\n\n# the default experiment: a +-{a} V square wave at {} Hz, starting at +{a} V\n\
+         signals = step_table([{}], stop_time={stop})\n\
+         res = simulate_fmu(\"{MODEL_IDENTIFIER}.fmu\", stop_time={stop}, output_interval={}, input=signals)\n\
+         print(res[\"theta_tip\"].min(), res[\"theta_tip\"].max())  # tip angle, rad\n",
+        fmt_real(e.drive.frequency),
+        points.join(", "),
+        fmt_real(e.step_size),
+    )
+}
+
+fn fmpy_snippet_html(e: &DefaultExperiment) -> String {
     format!(
         "<h2>Use from Python (FMPy)</h2>\n<pre>{}</pre>\n<p>For ramps, give each breakpoint of a \
 piecewise-linear table twice in the same way and pass <code>set_input_derivatives=True</code>: the \
@@ -214,7 +229,7 @@ time stamp given once, holds its first row with slope 0, and allocates 9 input-d
 for this FMU's 3 inputs (<code>simulate_fmu</code> then raises \"Can only assign sequence of same \
 size\"); the source repository's Python package <code>trilayer_sweep.fmpy_input</code> has \
 helpers for all three.</p>\n",
-        esc(FMPY_SNIPPET)
+        esc(&fmpy_snippet(e))
     )
 }
 

@@ -59,6 +59,15 @@ def square_wave(t, amplitude=AMPLITUDE, frequency=FREQUENCY):
     return np.where(phase % 2 == 0, amplitude, -amplitude)
 
 
+def square_wave_table(stop=STOP, amplitude=AMPLITUDE, frequency=FREQUENCY):
+    """FMPy input table of the square wave: each switch given twice (value before, then after)."""
+    half = 0.5 / frequency
+    switches = np.arange(half, stop - 1e-9, half)
+    t = np.concatenate([[0.0], np.repeat(switches, 2), [stop]])
+    u = amplitude * (-1.0) ** np.floor(np.arange(len(t)) / 2)
+    return signals(t, u)
+
+
 def triangle_wave(t, amplitude=AMPLITUDE, frequency=FREQUENCY):
     """0 at t = 0, rising to +A at a quarter period, -A at three quarters, ..."""
     p = (t * frequency) % 1.0

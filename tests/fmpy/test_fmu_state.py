@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from fmpy import extract
 from fmpy.fmi1 import FMICallException
-from support import ROOT, new_slave, outputs
+from support import AMPLITUDE, ROOT, new_slave, outputs, square_wave
 
 H = 0.01
 
@@ -18,7 +18,7 @@ H = 0.01
 def start(fmu, vrs):
     fmu.setupExperiment(tolerance=1e-6, startTime=0.0)
     fmu.enterInitializationMode()
-    fmu.setReal([vrs["U"]], [1.1])
+    fmu.setReal([vrs["U"]], [AMPLITUDE])
     fmu.exitInitializationMode()
 
 
@@ -27,7 +27,7 @@ def run(fmu, vrs, out_vrs, t0, n):
     rows = []
     t = t0
     for k in range(n):
-        fmu.setReal([vrs["U"]], [1.1 if t < 5.0 - 1e-9 else -1.1])
+        fmu.setReal([vrs["U"]], [float(square_wave(t))])
         fmu.doStep(currentCommunicationPoint=t, communicationStepSize=H)
         t = t0 + (k + 1) * H
         rows.append(fmu.getReal(out_vrs))

@@ -13,7 +13,7 @@ above both, far below any real disagreement (a step of input timing gives ~1e-2)
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
-from support import INTERVAL, STOP, outputs, signals
+from support import AMPLITUDE, INTERVAL, STOP, outputs, square_wave, square_wave_table
 
 NAMES = ["i", "theta_tip", "Q", "W_in", "E_el", "x_tip", "y_tip", "v[5]", "shape_y[10]"]
 STEP_NS = 10_000_000  # 0.01 s
@@ -42,14 +42,13 @@ def libcosim_run(fmu_path, vrs):
     execution.add_observer(observer=observer)
     manipulator = CosimManipulator.create_override()
     execution.add_manipulator(manipulator=manipulator)
-    assert execution.real_initial_value(slave_index=index, variable_reference=vrs["U"], value=1.1)
+    assert execution.real_initial_value(slave_index=index, variable_reference=vrs["U"], value=AMPLITUDE)
 
     out_vrs = [vrs[n] for n in NAMES]
     rows = []
     steps = int(round(STOP / INTERVAL))
     for k in range(steps):
-        # the square wave: -1.1 V from 5 s, +1.1 V from 10 s, -1.1 V from 15 s
-        u = 1.1 if (k // 500) % 2 == 0 else -1.1
+        u = float(square_wave(k * INTERVAL))
         assert manipulator.slave_real_values(index, [vrs["U"]], [u])
         ok = execution.step()
         if not ok:
@@ -60,9 +59,9 @@ def libcosim_run(fmu_path, vrs):
 
 def test_libcosim_agrees_with_fmpy(fmu_path, md, vrs):
     cosim = libcosim_run(fmu_path, vrs)
-    t = np.array([0.0, 5.0, 5.0, 10.0, 10.0, 15.0, 15.0, 20.0])
-    u = np.array([1.1, 1.1, -1.1, -1.1, 1.1, 1.1, -1.1, -1.1])
-    ref = simulate_fmu(fmu_path, stop_time=STOP, output_interval=INTERVAL, input=signals(t, u), output=outputs(md))
+    ref = simulate_fmu(
+        fmu_path, stop_time=STOP, output_interval=INTERVAL, input=square_wave_table(), output=outputs(md)
+    )
     assert cosim.shape == (len(ref) - 1, len(NAMES))
     for j, name in enumerate(NAMES):
         a, b = cosim[:, j], ref[name][1:]

@@ -4,7 +4,7 @@ A reset instance must reproduce its first run bit for bit, and a parameter set i
 must not leak into the next."""
 
 import numpy as np
-from support import new_slave
+from support import new_slave, square_wave
 
 H = 0.01
 STEPS = 600  # 6 s: across the switch at 5 s
@@ -21,7 +21,7 @@ def one_run(fmu, vrs, start_values):
     rows = []
     time = 0.0
     for _ in range(STEPS):
-        fmu.setReal([vrs["U"]], [1.1 if time < 5.0 - 1e-9 else -1.1])
+        fmu.setReal([vrs["U"]], [float(square_wave(time))])
         fmu.doStep(currentCommunicationPoint=time, communicationStepSize=H)
         time += H  # the drifting accumulation of parameter_variation.py (docs/importers.md, item 3)
         rows.append(fmu.getReal(out))

@@ -7,14 +7,14 @@ energy is stored."""
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
-from support import INTERVAL, STOP, grid, outputs, signals, square_wave
+from support import AMPLITUDE, INTERVAL, STOP, grid, outputs, square_wave, square_wave_table
 
 
 @pytest.fixture(scope="module")
 def result(fmu_path, md):
-    t = np.array([0.0, 5.0, 5.0, 10.0, 10.0, 15.0, 15.0, 20.0])
-    u = np.array([1.1, 1.1, -1.1, -1.1, 1.1, 1.1, -1.1, -1.1])
-    return simulate_fmu(fmu_path, stop_time=STOP, output_interval=INTERVAL, input=signals(t, u), output=outputs(md))
+    return simulate_fmu(
+        fmu_path, stop_time=STOP, output_interval=INTERVAL, input=square_wave_table(), output=outputs(md)
+    )
 
 
 def test_runs_to_the_stop_time_on_the_grid(result):
@@ -65,4 +65,5 @@ def test_input_is_what_fmpy_applied(result):
     # sanity of the drive itself: the square wave helper agrees with the table above
     t = grid()
     u = square_wave(t)
-    assert u[0] == 1.1 and u[499] == 1.1 and u[500] == -1.1 and u[1000] == 1.1
+    a = AMPLITUDE
+    assert u[0] == a and u[499] == a and u[500] == -a and u[1000] == a
