@@ -103,19 +103,10 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
     let root = repo_root();
     let (libraries, summary) = libraries(platforms)?;
 
-    banner("modelDescription.xml from src/variables.rs");
+    banner("the generated files are up to date (codegen --check)");
+    super::codegen(true)?;
     let md = model_description::generate();
     let md3 = model_description_fmi3::generate();
-    for (path, text) in [
-        (model_description::PATH, &md),
-        (model_description_fmi3::PATH, &md3),
-    ] {
-        let committed = root.join(path);
-        if std::fs::read_to_string(&committed).ok().as_deref() != Some(text.as_str()) {
-            write_file(&committed, text)?;
-            eprintln!("    {path} was stale: rewritten (commit it)");
-        }
-    }
 
     banner("reference result of the default experiment (safe core, no FMI)");
     let t0 = Instant::now();
@@ -198,8 +189,8 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
     entries3.extend(libraries.fmi3);
     let fmu3 = fmu3_path();
     archive::write_fmu(&fmu3, &entries3)?;
-    check_and_validate(&root, &python, &fmu)?;
-    check_and_validate(&root, &python, &fmu3)?;
+    check_and_validate(&root, &python, &fmu, &entries)?;
+    check_and_validate(&root, &python, &fmu3, &entries3)?;
 
     let size = read_bytes(&fmu)?.len() as f64 / 1e6;
     let size3 = read_bytes(&fmu3)?.len() as f64 / 1e6;
@@ -215,32 +206,19 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
     Ok(fmu)
 }
 
-/// The zip layout rules and FMPy's validate_fmu (zero problems) for one FMU.
+/// The zip read back (the entries written, store/deflate, no zip64) and FMPy's
+/// validate_fmu (zero problems) for one FMU.
 fn check_and_validate(
     root: &std::path::Path,
     python: &std::path::Path,
     fmu: &std::path::Path,
+    entries: &[Entry],
 ) -> Result<()> {
     banner(&format!(
         "checking the zip layout and validating {} with FMPy (fmpy.validate_fmu)",
         fmu.display()
     ));
-    let bytes = read_bytes(fmu)?;
-    for (name, method, needed) in archive::central_directory(&bytes)? {
-        if let Some(why) = archive::check_name(&name) {
-            return Err(Error::Check(format!("zip entry {name:?} {why}")));
-        }
-        if method != 0 && method != 8 {
-            return Err(Error::Check(format!(
-                "zip entry {name}: compression method {method} (only store/deflate allowed)"
-            )));
-        }
-        if needed > 20 {
-            return Err(Error::Check(format!(
-                "zip entry {name}: version needed {needed} > 2.0 (zip64?)"
-            )));
-        }
-    }
+    archive::verify(&read_bytes(fmu)?, entries)?;
     run(std::process::Command::new(python)
         .current_dir(root)
         .arg(root.join("build/py/validate.py"))
