@@ -271,6 +271,7 @@ impl Line {
     pub fn eval(&mut self, laws: &Laws, q: &[f64], u_in: f64) {
         let n = self.n;
         self.u_in = u_in;
+        let q = &q[..n];
         for i in 0..n {
             let (u, du, d2u) = self.cell_voltage(laws, q[i]);
             self.u[i] = u;
@@ -287,20 +288,24 @@ impl Line {
             self.dg_rail[i] = -g * drho / rho;
         }
         // KCL at node i: −G_i v_{i−1} + (G_i + g_s + G_{i+1}) v_i − G_{i+1} v_{i+1} = g_s u_i.
+        let gs = self.g_s;
+        let (g_rail, u) = (&self.g_rail[..n], &self.u[..n]);
+        let (diag, off, v) = (&mut self.diag[..n], &mut self.off[..n], &mut self.v[..n]);
         for i in 0..n {
-            let next = if i + 1 < n { self.g_rail[i + 1] } else { 0.0 };
-            self.diag[i] = self.g_rail[i] + self.g_s + next;
-            self.off[i] = -next;
-            self.v[i] = self.g_s * self.u[i];
+            let next = if i + 1 < n { g_rail[i + 1] } else { 0.0 };
+            diag[i] = g_rail[i] + gs + next;
+            off[i] = -next;
+            v[i] = gs * u[i];
         }
-        self.v[0] += self.g_rail[0] * u_in;
-        tridiag_factor(&self.diag, &self.off, &mut self.cp, &mut self.inv_piv);
-        tridiag_solve(&self.off, &self.cp, &self.inv_piv, &mut self.v);
+        v[0] += g_rail[0] * u_in;
+        tridiag_factor(diag, off, &mut self.cp, &mut self.inv_piv);
+        tridiag_solve(off, &self.cp, &self.inv_piv, v);
+        let (i_cell, i_rail) = (&mut self.i_cell[..n], &mut self.i_rail[..n]);
         let mut prev = u_in;
         for i in 0..n {
-            self.i_cell[i] = self.g_s * (self.v[i] - self.u[i]);
-            self.i_rail[i] = self.g_rail[i] * (prev - self.v[i]);
-            prev = self.v[i];
+            i_cell[i] = gs * (v[i] - u[i]);
+            i_rail[i] = g_rail[i] * (prev - v[i]);
+            prev = v[i];
         }
     }
 

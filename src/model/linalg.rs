@@ -140,11 +140,16 @@ pub fn tridiag_factor(diag: &[f64], off: &[f64], cp: &mut [f64], inv_piv: &mut [
 /// `d ← T⁻¹ d` with the factors of [`tridiag_factor`] (`off` as given there).
 pub fn tridiag_solve(off: &[f64], cp: &[f64], inv_piv: &[f64], d: &mut [f64]) {
     let n = d.len();
-    for i in 0..n {
-        let lower = if i > 0 { off[i - 1] * d[i - 1] } else { 0.0 };
-        d[i] = (d[i] - lower) * inv_piv[i];
+    if n == 0 {
+        return;
     }
-    for i in (0..n.saturating_sub(1)).rev() {
+    // Exact-length slices, so that the loops run without bounds checks.
+    let (off, cp, inv_piv) = (&off[..n - 1], &cp[..n], &inv_piv[..n]);
+    d[0] *= inv_piv[0];
+    for i in 1..n {
+        d[i] = (d[i] - off[i - 1] * d[i - 1]) * inv_piv[i];
+    }
+    for i in (0..n - 1).rev() {
         d[i] -= cp[i] * d[i + 1];
     }
 }

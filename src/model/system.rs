@@ -333,20 +333,28 @@ impl Actuator {
         let q = &y[..n];
         self.line.eval(&self.laws, q, u_in);
         let mut events = ClampEvents::default();
+        // Exact-length slices: the loop runs without bounds checks.
+        let (u, lvs, du_dq, d2u_dq2) = (
+            &self.line.u[..n],
+            &self.line.lv[..n],
+            &self.line.du_dq[..n],
+            &self.line.d2u_dq2[..n],
+        );
+        let (k, dk, d2k) = (&mut self.k[..n], &mut self.dk[..n], &mut self.d2k[..n]);
+        let (c, m_act, dm) = (&mut self.c[..n], &mut self.m_act[..n], &mut self.dm[..n]);
+        let ks = self.ei_slope / self.seg;
         for i in 0..n {
-            let u = self.line.u[i];
-            events.merge(self.laws.events_at(u));
-            let lv = &self.line.lv[i];
-            let du = self.line.du_dq[i];
+            events.merge(self.laws.events_at(u[i]));
+            let lv = &lvs[i];
+            let du = du_dq[i];
             // k_i = EI(u_i)/(L/n); EI is linear in E_P.
-            let ks = self.ei_slope / self.seg;
-            self.k[i] = (self.ei_slope * lv.e_p + self.ei_const) / self.seg;
-            self.dk[i] = ks * lv.de_p * du;
-            self.d2k[i] = ks * (lv.d2e_p * du * du + lv.de_p * self.line.d2u_dq2[i]);
-            self.c[i] = self.beta * self.k[i];
+            k[i] = (self.ei_slope * lv.e_p + self.ei_const) / self.seg;
+            dk[i] = ks * lv.de_p * du;
+            d2k[i] = ks * (lv.d2e_p * du * du + lv.de_p * d2u_dq2[i]);
+            c[i] = self.beta * k[i];
             // Eq. 5, bottom-left term.
-            self.m_act[i] = self.moment_coef * lv.e_p * q[i];
-            self.dm[i] = self.moment_coef * (lv.de_p * du * q[i] + lv.e_p);
+            m_act[i] = self.moment_coef * lv.e_p * q[i];
+            dm[i] = self.moment_coef * (lv.de_p * du * q[i] + lv.e_p);
         }
         let theta = &y[n..2 * n];
         if self.massless {
@@ -364,11 +372,16 @@ impl Actuator {
             self.chain.configure(theta, Some(omega));
             self.chain.coriolis();
             self.chain.tip_force_theta(f_tip, &mut self.g_tip);
+            let (tau, m_act, k, c) = (
+                &mut self.tau[..n],
+                &self.m_act[..n],
+                &self.k[..n],
+                &self.c[..n],
+            );
             for i in 0..n {
-                self.tau[i] =
-                    self.m_act[i] - self.k[i] * (theta[i] - self.theta0) - self.c[i] * omega[i];
-                self.rate[i] = omega[i];
+                tau[i] = m_act[i] - k[i] * (theta[i] - self.theta0) - c[i] * omega[i];
             }
+            self.rate.copy_from_slice(omega);
             self.mass_ok = self.chain.factor_mass();
             if self.mass_ok {
                 self.chain.acceleration(&self.tau, f_tip, &mut self.thdd);
