@@ -133,16 +133,17 @@ enum Failure {
 /// | 1e-5  | 3.93e-6 (E_kin)      | 1.7e-7   | 4.6e-7       | 666   | 18       | 4206   | 684   |
 /// | 1e-6  | 2.31e-7 (E_kin)      | 4.7e-8   | 5.3e-8       | 1298  | 32       | 8114   | 1329  |
 /// | 1e-7  | 4.25e-8 (E_kin)      | 3.0e-9   | 4.7e-9       | 2521  | 47       | 15553  | 2567  |
-/// | 1e-8  | 4.58e-9 (E_kin)      | 1.8e-9   | 2.7e-10      | 4966  | 54       | 30266  | 5018  |
-/// | 1e-9  | 2.82e-10 (E_kin)     | 1.1e-10  | 1.6e-11      | 10345 | 77       | 62655  | 10421 |
-/// | 1e-10 | 2.66e-10 (E_kin)     | 2.3e-11  | 2.5e-12      | 20882 | 104      | 126012 | 20985 |
+/// | 1e-8  | 4.58e-9 (E_kin)      | 1.8e-9   | 2.7e-10      | 4970  | 57       | 30305  | 5025  |
+/// | 1e-9  | 2.83e-10 (E_kin)     | 1.1e-10  | 1.6e-11      | 10338 | 76       | 62608  | 10411 |
+/// | 1e-10 | 7.49e-11 (E_kin)     | 7.0e-12  | 8.9e-13      | 22422 | 114      | 135302 | 22534 |
 ///
 /// (With the look-ahead of look_ahead.rs: steps are no longer cut at the 0.1 s samples.)
-/// At 1e-10 the worst output, E_kin, misses rtol: its error follows the θ̇ atol, which has
-/// a floor of 1e-10 rad/s (`Actuator::tolerances`) shared by the 1e-12 reference; every
-/// other output stays below rtol there (i: 2.3e-11).
+/// E_kin, the worst output from 1e-5 on, follows the θ̇ atol. Its floor was 1e-10 rad/s,
+/// which at rtol 1e-10 and in the 1e-12 reference was the same atol: E_kin then missed
+/// rtol at 1e-10 (2.66e-10, for 20882 steps). With the floor at 1e-13 rad/s
+/// (`Actuator::tolerances`) the table above holds.
 ///
-/// The error stays below rtol from 1e-4 to 1e-9 (see above for 1e-10) and falls by ~10
+/// The error stays below rtol from 1e-4 to 1e-10 and falls by ~10
 /// per decade of rtol for ~1.9× the work — the h ∝ tol^(1/4) of an error-per-step control
 /// on the 3rd-order embedded estimate. Steps at rtol 1e-6 (1298) are close to scipy
 /// Radau's 956 on the same model. 2–3 % of
@@ -153,8 +154,9 @@ enum Failure {
 ///
 /// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented. What it
 /// could save is bounded by the Jacobian's share of a step (`cargo bench --bench
-/// simulation -- costs`, with the model's O(n²) Jacobian, O(n) RHS and O(n) electrical
-/// block of W: 0.43 of 5.4 µs at n = 5, 24 of 90 µs at n = 50), against the 2.5× steps at 5× the error
+/// simulation -- costs`; the model's Jacobian, RHS, factorization and solve are all O(n):
+/// 0.43 of 5.4 µs at n = 5 when the Jacobian was O(n²), 3–4 % of a step at n = 5 … 100
+/// since it is O(n)), against the 2.5× steps at 5× the error
 /// measured for it, before this crate existed, on a 15-state problem of this model's shape. And
 /// in an FMU the kept Jacobian lives in the model, outside `IntegratorState`: for a
 /// restored run to continue bit for bit, a W-method would have to take a fresh Jacobian
