@@ -253,24 +253,8 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
             ];
             empty(w, "CoSimulation", &cs)?;
             write_units(w)?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, description) in LOG_CATEGORIES {
-                    let a: Attrs = vec![
-                        ("name", (*name).into()),
-                        ("description", (*description).into()),
-                    ];
-                    empty(w, "Category", &a)?;
-                }
-                Ok(())
-            })?;
-            let e = DEFAULT_EXPERIMENT;
-            let de: Attrs = vec![
-                ("startTime", fmt_real(e.start_time)),
-                ("stopTime", fmt_real(e.stop_time)),
-                ("tolerance", fmt_real(e.tolerance)),
-                ("stepSize", fmt_real(e.step_size)),
-            ];
-            empty(w, "DefaultExperiment", &de)?;
+            write_log_categories(w)?;
+            write_default_experiment(w)?;
             w.create_element("ModelVariables")
                 .write_inner_content(|w| write_variables(w, vars))?;
             write_model_structure(w, vars)
@@ -278,14 +262,46 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     Ok(())
 }
 
-/// The complete text of modelDescription.xml (UTF-8, LF line ends, final newline).
-pub fn generate() -> String {
+/// `<LogCategories>`, the same in FMI 2.0 and 3.0.
+pub fn write_log_categories(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+    w.create_element("LogCategories").write_inner_content(|w| {
+        for (name, description) in LOG_CATEGORIES {
+            let a: Attrs = vec![
+                ("name", (*name).into()),
+                ("description", (*description).into()),
+            ];
+            empty(w, "Category", &a)?;
+        }
+        Ok(())
+    })?;
+    Ok(())
+}
+
+/// `<DefaultExperiment>` from `DEFAULT_EXPERIMENT`, the same in FMI 2.0 and 3.0.
+pub fn write_default_experiment(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+    let e = DEFAULT_EXPERIMENT;
+    let de: Attrs = vec![
+        ("startTime", fmt_real(e.start_time)),
+        ("stopTime", fmt_real(e.stop_time)),
+        ("tolerance", fmt_real(e.tolerance)),
+        ("stepSize", fmt_real(e.step_size)),
+    ];
+    empty(w, "DefaultExperiment", &de)
+}
+
+/// The text `write` produces: UTF-8, two-space indent, LF line ends, final newline.
+pub fn render(write: fn(&mut Writer<Vec<u8>>) -> std::io::Result<()>) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     // Writing into a Vec cannot fail; an error here would be a bug in the writer.
-    write_document(&mut w).expect("writing XML into memory");
+    write(&mut w).expect("writing XML into memory");
     let mut text = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
     text.push('\n');
     text
+}
+
+/// The complete text of modelDescription.xml (UTF-8, LF line ends, final newline).
+pub fn generate() -> String {
+    render(write_document)
 }
 
 #[cfg(test)]

@@ -20,14 +20,12 @@ use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use trilayer_fmu::fmi3::dispatch::{time_value_reference, type_name};
 use trilayer_fmu::fmi3::instance::instantiation_token;
-use trilayer_fmu::interface::{
-    AUTHOR, CAPABILITIES, DEFAULT_EXPERIMENT, DESCRIPTION, MODEL_IDENTIFIER, VERSION,
-};
+use trilayer_fmu::interface::{AUTHOR, CAPABILITIES, DESCRIPTION, MODEL_IDENTIFIER, VERSION};
 use trilayer_fmu::variables::{self, Causality, Initial, Slot, Start, VarType, Variable};
 
-use crate::log_categories::LOG_CATEGORIES;
 use crate::model_description::{
-    comment, empty, fmt_real, number_for, write_units, Attrs, GENERATION_DATE_AND_TIME,
+    comment, empty, fmt_real, number_for, render, write_default_experiment, write_log_categories,
+    write_units, Attrs, GENERATION_DATE_AND_TIME,
 };
 
 /// Path of the committed file, relative to the repository root.
@@ -172,24 +170,8 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
             ];
             empty(w, "CoSimulation", &cs)?;
             write_units(w)?;
-            w.create_element("LogCategories").write_inner_content(|w| {
-                for (name, description) in LOG_CATEGORIES {
-                    let a: Attrs = vec![
-                        ("name", (*name).into()),
-                        ("description", (*description).into()),
-                    ];
-                    empty(w, "Category", &a)?;
-                }
-                Ok(())
-            })?;
-            let e = DEFAULT_EXPERIMENT;
-            let de: Attrs = vec![
-                ("startTime", fmt_real(e.start_time)),
-                ("stopTime", fmt_real(e.stop_time)),
-                ("tolerance", fmt_real(e.tolerance)),
-                ("stepSize", fmt_real(e.step_size)),
-            ];
-            empty(w, "DefaultExperiment", &de)?;
+            write_log_categories(w)?;
+            write_default_experiment(w)?;
             w.create_element("ModelVariables")
                 .write_inner_content(|w| write_variables(w, vars))?;
             write_model_structure(w, vars)
@@ -199,11 +181,7 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
 
 /// The complete text of the FMI 3.0 modelDescription.xml (UTF-8, LF, final newline).
 pub fn generate() -> String {
-    let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
-    write_document(&mut w).expect("writing XML into memory");
-    let mut text = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
-    text.push('\n');
-    text
+    render(write_document)
 }
 
 #[cfg(test)]
