@@ -122,6 +122,27 @@ impl DefaultExperiment {
     }
 }
 
+// ---- The facts of the two C ABIs that the packager and importers need -----------------
+// The FMI layers themselves are private: an importer reaches them through the exported C
+// symbols only.
+
+/// The `<LogCategories>`: `(name, description)` in declaration order (both FMI versions).
+pub use crate::fmi2::categories::LOG_CATEGORIES;
+/// The 34 C functions of an FMI 2.0 Co-Simulation FMU, all exported by this library.
+pub use crate::fmi2::types::FMI2_CS_FUNCTION_NAMES;
+/// The FMI 3.0 value reference of the independent variable `time` (after the table's last).
+pub use crate::fmi3::dispatch::time_value_reference;
+/// The FMI 3.0 type name (`Float64`, `Int32`, `Boolean`) of a variable type.
+pub use crate::fmi3::dispatch::type_name as fmi3_type_name;
+/// The FMI 3.0 `instantiationToken` (the FMI 2.0 GUID, [`crate::variables::guid`]).
+pub use crate::fmi3::instance::instantiation_token;
+/// The FMI 3.0 Co-Simulation call-order table this FMU enforces: a call is accepted in a
+/// state if and only if [`Fmi3Call::allowed_in`] says so; otherwise it is refused with
+/// fmi3Error (illegal call sequence).
+pub use crate::fmi3::state_machine::{Call as Fmi3Call, MachineState as Fmi3State};
+/// The 75 C functions of fmi3Functions.h, all exported by this library.
+pub use crate::fmi3::types::FMI3_FUNCTION_NAMES;
+
 #[cfg(test)]
 mod tests {
     use super::*;

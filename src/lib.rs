@@ -15,6 +15,8 @@
 //!   modules allowed raw-pointer code, knowing no physics. Every other
 //!   module carries `#![forbid(unsafe_code)]`.
 
+#![warn(missing_docs)]
+
 pub mod fnv;
 pub mod interface;
 pub mod model;
@@ -22,5 +24,5 @@ pub mod simulation;
 pub mod solver;
 pub mod variables;
 
-pub mod fmi2;
-pub mod fmi3;
+mod fmi2;
+mod fmi3;

@@ -18,8 +18,11 @@ use crate::model::{ConstantId, OutputId, Params};
 /// FMI 2.0 base type.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum VarType {
+    /// Real (FMI 3.0 Float64).
     Real,
+    /// Integer (FMI 3.0 Int32).
     Integer,
+    /// Boolean.
     Boolean,
 }
 
@@ -35,10 +38,15 @@ impl VarType {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// `causality` of a variable.
 pub enum Causality {
+    /// Set by the importer before initialization.
     Parameter,
+    /// Computed from the parameters at initialization.
     CalculatedParameter,
+    /// Set by the importer between steps.
     Input,
+    /// Computed by the FMU.
     Output,
 }
 
@@ -55,8 +63,11 @@ impl Causality {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// `variability` of a variable.
 pub enum Variability {
+    /// Fixed after initialization.
     Fixed,
+    /// Changes continuously in time.
     Continuous,
 }
 
@@ -71,8 +82,11 @@ impl Variability {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// `initial` of a variable.
 pub enum Initial {
+    /// The start value is the initial value.
     Exact,
+    /// The initial value is computed.
     Calculated,
 }
 
@@ -89,26 +103,39 @@ impl Initial {
 /// A start value.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Start {
+    /// A Real start value.
     Real(f64),
+    /// An Integer start value.
     Integer(i32),
+    /// A Boolean start value.
     Boolean(bool),
 }
 
 /// Where a variable's value lives, and how it is read and written.
 #[derive(Clone, Copy)]
 pub enum Slot {
+    /// A Real field of [`Params`].
     RealParam {
+        /// Reads the field.
         get: fn(&Params) -> f64,
+        /// Writes the field.
         set: fn(&mut Params, f64),
     },
+    /// An Integer field of [`Params`].
     IntParam {
+        /// Reads the field.
         get: fn(&Params) -> i32,
+        /// Writes the field.
         set: fn(&mut Params, i32),
     },
+    /// A Boolean field of [`Params`].
     BoolParam {
+        /// Reads the field.
         get: fn(&Params) -> bool,
+        /// Writes the field.
         set: fn(&mut Params, bool),
     },
+    /// One of the model's inputs.
     Input(InputVar),
     /// Read with [`crate::model::Outputs::get`].
     Output(OutputId),
@@ -133,17 +160,29 @@ impl std::fmt::Debug for Slot {
 /// One FMI variable.
 #[derive(Clone, Debug)]
 pub struct Variable {
+    /// Value reference.
     pub vr: u32,
+    /// FMI name.
     pub name: String,
+    /// Base type.
     pub ty: VarType,
+    /// Causality.
     pub causality: Causality,
+    /// Variability.
     pub variability: Variability,
+    /// `initial`, where the standard wants it written.
     pub initial: Option<Initial>,
+    /// Start value (parameters and inputs).
     pub start: Option<Start>,
+    /// Unit name (an entry of [`UNITS`]).
     pub unit: Option<&'static str>,
+    /// Display unit name.
     pub display_unit: Option<&'static str>,
+    /// Lower bound.
     pub min: Option<f64>,
+    /// Upper bound.
     pub max: Option<f64>,
+    /// One-line description.
     pub description: String,
     /// Value references of the inputs this output depends on directly (feed-through);
     /// only meaningful for outputs.
@@ -153,6 +192,7 @@ pub struct Variable {
     /// its initial unknown depends on nothing. Every other initial unknown depends on all
     /// knowns (inputs and exact parameters).
     pub zero_at_start: bool,
+    /// Where the value lives.
     pub slot: Slot,
 }
 
@@ -160,8 +200,11 @@ pub struct Variable {
 /// them, and display units (name, factor: display = factor · value).
 #[derive(Clone, Copy, Debug)]
 pub struct UnitDef {
+    /// Unit name.
     pub name: &'static str,
+    /// Exponents of kg, m, s, A, K, mol, cd, rad.
     pub base: [i32; 8],
+    /// Display units: (name, factor).
     pub display: &'static [(&'static str, f64)],
 }
 

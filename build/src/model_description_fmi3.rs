@@ -18,8 +18,8 @@
 
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
-use trilayer_fmu::fmi3::dispatch::{time_value_reference, type_name};
-use trilayer_fmu::fmi3::instance::instantiation_token;
+use trilayer_fmu::interface::instantiation_token;
+use trilayer_fmu::interface::{fmi3_type_name as type_name, time_value_reference};
 use trilayer_fmu::interface::{
     AUTHOR, CAPABILITIES, DEFAULT_EXPERIMENT, DESCRIPTION, MODEL_IDENTIFIER, VERSION,
 };

@@ -13,8 +13,6 @@ use crate::simulation::{SimError, Simulation, StateFormat};
 
 use super::state_machine::MachineState;
 
-pub use crate::simulation::fnv1a64;
-
 /// The magic number of FMI 2 FMU states.
 pub const MAGIC: [u8; 8] = *b"TRILAYST";
 
@@ -85,14 +83,6 @@ pub fn deserialize(bytes: &[u8]) -> Result<Saved, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn fnv1a64_known_values() {
-        // Reference values of the FNV-1a 64-bit test suite.
-        assert_eq!(fnv1a64(b""), 0xcbf2_9ce4_8422_2325);
-        assert_eq!(fnv1a64(b"a"), 0xaf63_dc4c_8601_ec8c);
-        assert_eq!(fnv1a64(b"foobar"), 0x8594_4171_f739_67e8);
-    }
 
     fn start() -> Saved {
         Saved {

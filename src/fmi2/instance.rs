@@ -244,18 +244,6 @@ impl Instance {
         ))
     }
 
-    pub fn get_directional_derivative(&self) -> FmiResult {
-        Err(Failure::error(
-            "not provided: this Co-Simulation FMU declares no providesDirectionalDerivative",
-        ))
-    }
-
-    pub fn get_real_output_derivatives(&self) -> FmiResult {
-        Err(Failure::error(
-            "not provided: the modelDescription declares no maxOutputDerivativeOrder",
-        ))
-    }
-
     /// `fmi2SetFMUstate`: the instance takes over the whole saved state, including its
     /// parameters, so a state of any instance of this FMU fits (whatever its `n`).
     pub fn set_fmu_state(&mut self, state: &Saved) -> FmiResult {

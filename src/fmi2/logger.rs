@@ -33,10 +33,6 @@ impl Logger {
         }
     }
 
-    pub fn instance_name(&self) -> &str {
-        self.instance_name.to_str().unwrap_or("?")
-    }
-
     /// Would a message of this category reach the importer?
     pub fn is_enabled(&self, category: Category) -> bool {
         self.callback.is_some() && self.filter.passes(category)

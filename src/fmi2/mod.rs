@@ -56,5 +56,3 @@ pub mod instance;
 pub mod logger;
 pub mod state_machine;
 pub mod types;
-
-pub use categories::{Category, LOG_CATEGORIES};

@@ -76,6 +76,9 @@ impl MachineState {
 }
 
 /// Every FMI 2.0 CS function that takes an instance (plus `fmi2Instantiate`).
+// The rows of the functions that take no instance (GetTypesPlatform, GetVersion,
+// Instantiate) are in the table for completeness; no export checks them.
+#[allow(dead_code)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]
 pub enum Call {

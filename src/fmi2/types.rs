@@ -7,7 +7,14 @@
 //! enum with the header's values.
 //!
 //! The names follow the standard's spelling, hence the lint exemptions.
-#![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
+//! Transcribed whole: a few values (e.g. the `Pending` status, `fmi3True`) are not used
+//! by this FMU.
+#![allow(
+    non_camel_case_types,
+    non_snake_case,
+    non_upper_case_globals,
+    dead_code
+)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 

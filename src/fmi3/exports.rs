@@ -67,9 +67,9 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     logMessage: Option<fmi3LogMessageCallback>,
     _intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
 ) -> fmi3Instance {
-    let logger = |name: &str| Logger::new(logMessage, instanceEnvironment, name, loggingOn);
+    let logger = || Logger::new(logMessage, instanceEnvironment, loggingOn);
     guarded_instantiate(
-        || logger(""),
+        || logger(),
         "fmi3InstantiateCoSimulation",
         || {
             let fail = |logger: Logger, text: &str| {
@@ -83,12 +83,12 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             // SAFETY: NULL or NUL-terminated per the contract; `text` checks NULL.
             let name = match unsafe { text(instanceName, "instanceName") } {
                 Ok(n) => n,
-                Err(e) => return fail(logger(""), &e.message),
+                Err(e) => return fail(logger(), &e.message),
             };
             // SAFETY: as above.
             let token = match unsafe { text(instantiationToken, "instantiationToken") } {
                 Ok(t) => t,
-                Err(e) => return fail(logger(name), &e.message),
+                Err(e) => return fail(logger(), &e.message),
             };
             let a = Instantiation {
                 instance_name: name,

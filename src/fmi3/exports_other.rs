@@ -10,7 +10,6 @@
 
 use std::ptr::null_mut;
 
-use crate::fmi2::boundary::text;
 use crate::fmi2::categories::Category;
 
 use super::boundary::guarded;
@@ -21,21 +20,15 @@ use super::types::fmi3Status::{self, *};
 use super::types::*;
 
 /// Log why an instantiate function other than Co-Simulation returns NULL.
-///
-/// # Safety
-/// `instanceName` is NULL or NUL-terminated.
-unsafe fn refuse_instantiate(
+fn refuse_instantiate(
     function: &str,
     why: &str,
-    instanceName: fmi3String,
     loggingOn: bool,
     env: fmi3InstanceEnvironment,
     logMessage: Option<fmi3LogMessageCallback>,
 ) -> fmi3Instance {
-    // SAFETY: forwarded contract; `text` checks NULL.
-    let name = unsafe { text(instanceName, "instanceName") }.unwrap_or("");
     let _ = std::panic::catch_unwind(|| {
-        Logger::new(logMessage, env, name, loggingOn).log(
+        Logger::new(logMessage, env, loggingOn).log(
             fmi3Error,
             Category::StatusError,
             &format!("{function}: {why}"),
@@ -50,7 +43,7 @@ unsafe fn refuse_instantiate(
 /// Strings are NULL or NUL-terminated; a non-NULL `logMessage` is callable.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-    instanceName: fmi3String,
+    _instanceName: fmi3String,
     _instantiationToken: fmi3String,
     _resourcePath: fmi3String,
     _visible: fmi3Boolean,
@@ -58,17 +51,13 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: Option<fmi3LogMessageCallback>,
 ) -> fmi3Instance {
-    // SAFETY: forwarded contract.
-    unsafe {
-        refuse_instantiate(
-            "fmi3InstantiateModelExchange",
-            "Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)",
-            instanceName,
-            loggingOn,
-            instanceEnvironment,
-            logMessage,
-        )
-    }
+    refuse_instantiate(
+        "fmi3InstantiateModelExchange",
+        "Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)",
+        loggingOn,
+        instanceEnvironment,
+        logMessage,
+    )
 }
 
 /// Scheduled Execution is not supported: logs why and returns NULL.
@@ -77,7 +66,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
 /// Strings are NULL or NUL-terminated; a non-NULL `logMessage` is callable.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-    instanceName: fmi3String,
+    _instanceName: fmi3String,
     _instantiationToken: fmi3String,
     _resourcePath: fmi3String,
     _visible: fmi3Boolean,
@@ -88,17 +77,13 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _lockPreemption: Option<fmi3LockPreemptionCallback>,
     _unlockPreemption: Option<fmi3UnlockPreemptionCallback>,
 ) -> fmi3Instance {
-    // SAFETY: forwarded contract.
-    unsafe {
-        refuse_instantiate(
-            "fmi3InstantiateScheduledExecution",
-            "Scheduled Execution is not supported: this FMU is Co-Simulation only",
-            instanceName,
-            loggingOn,
-            instanceEnvironment,
-            logMessage,
-        )
-    }
+    refuse_instantiate(
+        "fmi3InstantiateScheduledExecution",
+        "Scheduled Execution is not supported: this FMU is Co-Simulation only",
+        loggingOn,
+        instanceEnvironment,
+        logMessage,
+    )
 }
 
 /// Not provided: this FMU has no Event Mode (eventModeUsed is refused at instantiation).

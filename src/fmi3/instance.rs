@@ -46,7 +46,7 @@ impl Instance {
     /// `fmi3InstantiateCoSimulation` after the NULL checks: `Err` holds the message to log
     /// (with the logger, which exists already) and the function returns NULL.
     pub fn instantiate(a: &Instantiation) -> Result<Instance, (Logger, String)> {
-        let logger = Logger::new(a.log_message, a.env, a.instance_name, a.logging_on);
+        let logger = Logger::new(a.log_message, a.env, a.logging_on);
         if a.instance_name.trim().is_empty() {
             return Err((logger, "instanceName is empty".into()));
         }

@@ -8,8 +8,6 @@
 //! until fmi3SetDebugLogging switches categories on; `fmi3SetDebugLogging(fmi3False, 0, _)`
 //! silences it again.
 
-use std::ffi::CString;
-
 use crate::fmi2::categories::{Category, Filter};
 use crate::fmi2::logger::to_c_text;
 
@@ -18,9 +16,6 @@ use super::types::{fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status};
 pub struct Logger {
     callback: Option<fmi3LogMessageCallback>,
     env: fmi3InstanceEnvironment,
-    /// The copied instance name, for messages about this instance (FMI 3.0 passes no
-    /// instance name to the callback, so the FMU prefixes it).
-    instance_name: CString,
     filter: Filter,
     silenced: bool,
 }
@@ -29,20 +24,14 @@ impl Logger {
     pub fn new(
         callback: Option<fmi3LogMessageCallback>,
         env: fmi3InstanceEnvironment,
-        instance_name: &str,
         logging_on: bool,
     ) -> Logger {
         Logger {
             callback,
             env,
-            instance_name: to_c_text(instance_name),
             filter: Filter::new(logging_on),
             silenced: !logging_on,
         }
-    }
-
-    pub fn instance_name(&self) -> &str {
-        self.instance_name.to_str().unwrap_or("?")
     }
 
     /// Would a message of this category reach the importer?

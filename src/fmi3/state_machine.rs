@@ -28,16 +28,24 @@
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]
 pub enum MachineState {
+    /// No instance yet (before fmi3InstantiateCoSimulation).
     Start = 0,
+    /// After fmi3InstantiateCoSimulation or fmi3Reset.
     Instantiated = 1,
+    /// Between fmi3EnterInitializationMode and fmi3ExitInitializationMode.
     InitializationMode = 2,
+    /// Step Mode: fmi3DoStep may be called.
     StepMode = 3,
+    /// Step Mode after fmi3DoStep returned fmi3Discard.
     StepDiscarded = 4,
+    /// After fmi3Terminate or any fmi3Error.
     Terminated = 5,
+    /// After a caught panic: only fmi3FreeInstance is accepted.
     Fatal = 6,
 }
 
 impl MachineState {
+    /// Every state, in discriminant order.
     pub const ALL: [MachineState; 7] = [
         MachineState::Start,
         MachineState::Instantiated,
@@ -70,6 +78,7 @@ impl MachineState {
         self as u8
     }
 
+    /// The state of a serialized byte (`None`: not a state).
     pub fn from_byte(b: u8) -> Option<MachineState> {
         MachineState::ALL.get(b as usize).copied()
     }
@@ -79,80 +88,155 @@ impl MachineState {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]
 pub enum Call {
+    /// `fmi3GetVersion`.
     GetVersion,
+    /// `fmi3SetDebugLogging`.
     SetDebugLogging,
+    /// `fmi3InstantiateModelExchange`.
     InstantiateModelExchange,
+    /// `fmi3InstantiateCoSimulation`.
     InstantiateCoSimulation,
+    /// `fmi3InstantiateScheduledExecution`.
     InstantiateScheduledExecution,
+    /// `fmi3FreeInstance`.
     FreeInstance,
+    /// `fmi3EnterInitializationMode`.
     EnterInitializationMode,
+    /// `fmi3ExitInitializationMode`.
     ExitInitializationMode,
+    /// `fmi3EnterEventMode`.
     EnterEventMode,
+    /// `fmi3Terminate`.
     Terminate,
+    /// `fmi3Reset`.
     Reset,
+    /// `fmi3GetFloat32`.
     GetFloat32,
+    /// `fmi3GetFloat64`.
     GetFloat64,
+    /// `fmi3GetInt8`.
     GetInt8,
+    /// `fmi3GetUInt8`.
     GetUInt8,
+    /// `fmi3GetInt16`.
     GetInt16,
+    /// `fmi3GetUInt16`.
     GetUInt16,
+    /// `fmi3GetInt32`.
     GetInt32,
+    /// `fmi3GetUInt32`.
     GetUInt32,
+    /// `fmi3GetInt64`.
     GetInt64,
+    /// `fmi3GetUInt64`.
     GetUInt64,
+    /// `fmi3GetBoolean`.
     GetBoolean,
+    /// `fmi3GetString`.
     GetString,
+    /// `fmi3GetBinary`.
     GetBinary,
+    /// `fmi3GetClock`.
     GetClock,
+    /// `fmi3SetFloat32`.
     SetFloat32,
+    /// `fmi3SetFloat64`.
     SetFloat64,
+    /// `fmi3SetInt8`.
     SetInt8,
+    /// `fmi3SetUInt8`.
     SetUInt8,
+    /// `fmi3SetInt16`.
     SetInt16,
+    /// `fmi3SetUInt16`.
     SetUInt16,
+    /// `fmi3SetInt32`.
     SetInt32,
+    /// `fmi3SetUInt32`.
     SetUInt32,
+    /// `fmi3SetInt64`.
     SetInt64,
+    /// `fmi3SetUInt64`.
     SetUInt64,
+    /// `fmi3SetBoolean`.
     SetBoolean,
+    /// `fmi3SetString`.
     SetString,
+    /// `fmi3SetBinary`.
     SetBinary,
+    /// `fmi3SetClock`.
     SetClock,
+    /// `fmi3GetNumberOfVariableDependencies`.
     GetNumberOfVariableDependencies,
+    /// `fmi3GetVariableDependencies`.
     GetVariableDependencies,
+    /// `fmi3GetFMUState`.
     GetFMUState,
+    /// `fmi3SetFMUState`.
     SetFMUState,
+    /// `fmi3FreeFMUState`.
     FreeFMUState,
+    /// `fmi3SerializedFMUStateSize`.
     SerializedFMUStateSize,
+    /// `fmi3SerializeFMUState`.
     SerializeFMUState,
+    /// `fmi3DeserializeFMUState`.
     DeserializeFMUState,
+    /// `fmi3GetDirectionalDerivative`.
     GetDirectionalDerivative,
+    /// `fmi3GetAdjointDerivative`.
     GetAdjointDerivative,
+    /// `fmi3EnterConfigurationMode`.
     EnterConfigurationMode,
+    /// `fmi3ExitConfigurationMode`.
     ExitConfigurationMode,
+    /// `fmi3GetIntervalDecimal`.
     GetIntervalDecimal,
+    /// `fmi3GetIntervalFraction`.
     GetIntervalFraction,
+    /// `fmi3GetShiftDecimal`.
     GetShiftDecimal,
+    /// `fmi3GetShiftFraction`.
     GetShiftFraction,
+    /// `fmi3SetIntervalDecimal`.
     SetIntervalDecimal,
+    /// `fmi3SetIntervalFraction`.
     SetIntervalFraction,
+    /// `fmi3SetShiftDecimal`.
     SetShiftDecimal,
+    /// `fmi3SetShiftFraction`.
     SetShiftFraction,
+    /// `fmi3EvaluateDiscreteStates`.
     EvaluateDiscreteStates,
+    /// `fmi3UpdateDiscreteStates`.
     UpdateDiscreteStates,
+    /// `fmi3EnterContinuousTimeMode`.
     EnterContinuousTimeMode,
+    /// `fmi3CompletedIntegratorStep`.
     CompletedIntegratorStep,
+    /// `fmi3SetTime`.
     SetTime,
+    /// `fmi3SetContinuousStates`.
     SetContinuousStates,
+    /// `fmi3GetContinuousStateDerivatives`.
     GetContinuousStateDerivatives,
+    /// `fmi3GetEventIndicators`.
     GetEventIndicators,
+    /// `fmi3GetContinuousStates`.
     GetContinuousStates,
+    /// `fmi3GetNominalsOfContinuousStates`.
     GetNominalsOfContinuousStates,
+    /// `fmi3GetNumberOfEventIndicators`.
     GetNumberOfEventIndicators,
+    /// `fmi3GetNumberOfContinuousStates`.
     GetNumberOfContinuousStates,
+    /// `fmi3EnterStepMode`.
     EnterStepMode,
+    /// `fmi3GetOutputDerivatives`.
     GetOutputDerivatives,
+    /// `fmi3DoStep`.
     DoStep,
+    /// `fmi3ActivateModelPartition`.
     ActivateModelPartition,
 }
 
@@ -264,6 +348,7 @@ impl Call {
         super::types::FMI3_FUNCTION_NAMES[self as usize]
     }
 
+    /// Whether the table accepts this call in `state`.
     pub fn allowed_in(self, state: MachineState) -> bool {
         ALLOWED[self as usize] & state.bit() != 0
     }

@@ -8,7 +8,14 @@
 //! an `fmi3Boolean` breaks the C contract too (it is undefined behaviour in C as well).
 //!
 //! The names follow the standard's spelling, hence the lint exemptions.
-#![allow(non_camel_case_types, non_snake_case, non_upper_case_globals)]
+//! Transcribed whole: a few values (e.g. the `Pending` status, `fmi3True`) are not used
+//! by this FMU.
+#![allow(
+    non_camel_case_types,
+    non_snake_case,
+    non_upper_case_globals,
+    dead_code
+)]
 
 use std::ffi::{c_char, c_void};
 

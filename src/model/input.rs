@@ -12,6 +12,7 @@ pub enum InputVar {
 }
 
 impl InputVar {
+    /// All three, in input-array order.
     pub const ALL: [InputVar; 3] = [InputVar::U, InputVar::FTipX, InputVar::FTipY];
 
     /// Position in input arrays (`[U, F_tip_x, F_tip_y]`).

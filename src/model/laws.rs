@@ -8,9 +8,13 @@ use super::params::{ParamError, Params};
 /// `take_clamp_events` (|u| > 1.5 V for σ and E_P; window 2|u| > 3.3 V for C_V).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct ClampEvents {
+    /// σ of the top electrode was clamped.
     pub sigma_top: bool,
+    /// σ of the bottom electrode was clamped.
     pub sigma_bot: bool,
+    /// The volumetric capacitance C_V was clamped.
     pub c_v: bool,
+    /// The electrodes' Young's modulus E_P was clamped.
     pub e_p: bool,
 }
 

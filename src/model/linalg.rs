@@ -1,5 +1,5 @@
 //! Small allocation-free dense kernels on row-major `n×n` slices: LU with partial
-//! pivoting, Cholesky, and the Thomas algorithm for tridiagonal systems.
+//! pivoting and the Thomas algorithm for tridiagonal systems.
 //!
 //! Written here (not nalgebra's `lu()`/`cholesky()`) because those consume or allocate a
 //! matrix per call, and the iteration matrix is factorized once per solver step.
@@ -80,45 +80,6 @@ pub fn lu_solve(a: &[f64], piv: &[usize], n: usize, b: &mut [f64]) {
     }
 }
 
-/// Cholesky factorization `A = L Lᵀ` of the symmetric positive definite row-major `a`, in
-/// place: L in the lower triangle and Lᵀ mirrored into the upper one (so that both
-/// triangular solves run along contiguous rows). Returns `false` if `A` is not
-/// (numerically) positive definite. Reads only the lower triangle of `A`.
-pub fn cholesky_factor(a: &mut [f64], n: usize) -> bool {
-    for j in 0..n {
-        let row_j = &mut a[j * n..(j + 1) * n];
-        let d = row_j[j] - dot(&row_j[..j], &row_j[..j]);
-        if !(d > 0.0) || !d.is_finite() {
-            return false;
-        }
-        let ljj = d.sqrt();
-        row_j[j] = ljj;
-        let inv = 1.0 / ljj;
-        // Rows i > j: l_ij = (a_ij − Σ_k l_ik l_jk)/l_jj, mirrored to (j, i).
-        let (upto_j, below) = a.split_at_mut((j + 1) * n);
-        let (head, row_j) = upto_j.split_at_mut(j * n + j + 1);
-        let row_j_l = &head[j * n..j * n + j];
-        for (row_i, mirror) in below.chunks_exact_mut(n).zip(row_j.iter_mut()) {
-            let v = (row_i[j] - dot(&row_i[..j], row_j_l)) * inv;
-            row_i[j] = v;
-            *mirror = v;
-        }
-    }
-    true
-}
-
-/// `b ← A⁻¹ b` with the factor of [`cholesky_factor`].
-pub fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
-    for i in 0..n {
-        let s = b[i] - dot(&l[i * n..i * n + i], &b[..i]);
-        b[i] = s / l[i * n + i];
-    }
-    for i in (0..n).rev() {
-        let s = b[i] - dot(&l[i * n + i + 1..(i + 1) * n], &b[i + 1..n]);
-        b[i] = s / l[i * n + i];
-    }
-}
-
 /// Thomas algorithm for a symmetric tridiagonal matrix with diagonal `diag` and
 /// off-diagonal `off` (`off[i]` couples rows `i` and `i+1`): stores in `cp` the modified
 /// super-diagonal and in `inv_piv` the reciprocal pivots, so that several right-hand sides
@@ -154,7 +115,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn lu_and_cholesky_solve_a_spd_system() {
+    fn lu_solves_a_spd_system() {
         let n = 4;
         let mut a = vec![0.0; n * n];
         for i in 0..n {
@@ -171,13 +132,8 @@ mod tests {
         assert!(lu_factor(&mut lu, &mut piv, n));
         let mut y = b.clone();
         lu_solve(&lu, &piv, n, &mut y);
-        let mut ch = a.clone();
-        assert!(cholesky_factor(&mut ch, n));
-        let mut z = b.clone();
-        cholesky_solve(&ch, n, &mut z);
         for i in 0..n {
             assert!((y[i] - x[i]).abs() < 1e-14);
-            assert!((z[i] - x[i]).abs() < 1e-14);
         }
     }
 
@@ -188,8 +144,6 @@ mod tests {
         assert!(!lu_factor(&mut a, &mut piv, 2));
         let mut b = vec![f64::NAN, 0.0, 0.0, 1.0];
         assert!(!lu_factor(&mut b, &mut piv, 2));
-        let mut c = vec![1.0, 2.0, 2.0, 1.0];
-        assert!(!cholesky_factor(&mut c, 2));
     }
 
     #[test]

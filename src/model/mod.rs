@@ -20,17 +20,17 @@
 // the equations. `!(x > 0.0)` is deliberate throughout: unlike `x <= 0.0` it also catches NaN.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
-pub mod electrical;
+mod electrical;
 mod input;
-pub mod laws;
-pub mod linalg;
-pub mod mechanics;
+mod laws;
+mod linalg;
+mod mechanics;
 mod mechanics_block;
 mod mechanics_jacobian;
-pub mod outputs;
-pub mod params;
-pub mod scale;
-pub mod system;
+mod outputs;
+mod params;
+pub(crate) mod scale;
+mod system;
 mod system_jacobian;
 mod trig;
 
@@ -38,4 +38,5 @@ pub use input::InputVar;
 pub use laws::{ClampEvents, Laws};
 pub use outputs::{ConstantId, Constants, OutputId, Outputs, STATIONS};
 pub use params::{ParamError, Params, N_MAX};
+pub use scale::FORCE_FAR;
 pub use system::{Actuator, Input, ENERGIES};

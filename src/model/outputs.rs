@@ -12,6 +12,7 @@ pub struct Outputs {
     pub theta_tip: f64,
     /// Tip position in the clamp frame, m.
     pub x_tip: f64,
+    /// Tip position, y (deflection) in the clamp frame, m.
     pub y_tip: f64,
     /// Total charge Σ Q_i, C.
     pub q: f64,
@@ -19,18 +20,27 @@ pub struct Outputs {
     pub strain: f64,
     /// Energies, J (docs/model.md §6).
     pub w_in: f64,
+    /// Energy dissipated in the resistances (Joule heat).
     pub w_joule: f64,
+    /// Electrical energy stored in the cells.
     pub e_el: f64,
+    /// Work of the actuation moments on the beam.
     pub w_act: f64,
+    /// Work of the tip force on the beam.
     pub w_ext: f64,
+    /// Kinetic energy of the beam.
     pub e_kin: f64,
+    /// Elastic (potential) energy of the beam.
     pub e_pot: f64,
+    /// Energy dissipated by the structural damping.
     pub w_damp: f64,
+    /// Work of the voltage-dependent stiffness (modulus change) on the beam.
     pub w_mod: f64,
     /// Local voltage at x = kL/10, V.
     pub v: [f64; STATIONS],
     /// Centreline at arc length kL/10, m.
     pub shape_x: [f64; STATIONS],
+    /// Centreline at arc length kL/10, y, m.
     pub shape_y: [f64; STATIONS],
 }
 
@@ -41,7 +51,9 @@ pub struct Constants {
     pub f: [f64; 3],
     /// Time constants of Table 1, s.
     pub tau_d: f64,
+    /// Time constant τ_S of Table 1, s.
     pub tau_s: f64,
+    /// Time constant τ_L of Table 1, s.
     pub tau_l: f64,
     /// Bending stiffness at u = 0, N·m².
     pub ei: f64,
@@ -53,23 +65,41 @@ pub struct Constants {
 /// variable table addresses the outputs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OutputId {
+    /// [`Outputs::i`].
     I,
+    /// [`Outputs::theta_tip`].
     ThetaTip,
+    /// [`Outputs::x_tip`].
     XTip,
+    /// [`Outputs::y_tip`].
     YTip,
+    /// [`Outputs::q`].
     Q,
+    /// [`Outputs::strain`].
     Strain,
+    /// [`Outputs::w_in`].
     WIn,
+    /// [`Outputs::w_joule`].
     WJoule,
+    /// [`Outputs::e_el`].
     EEl,
+    /// [`Outputs::w_act`].
     WAct,
+    /// [`Outputs::w_ext`].
     WExt,
+    /// [`Outputs::e_kin`].
     EKin,
+    /// [`Outputs::e_pot`].
     EPot,
+    /// [`Outputs::w_damp`].
     WDamp,
+    /// [`Outputs::w_mod`].
     WMod,
+    /// [`Outputs::v`] at station k.
     V(usize),
+    /// [`Outputs::shape_x`] at station k.
     ShapeX(usize),
+    /// [`Outputs::shape_y`] at station k.
     ShapeY(usize),
 }
 
@@ -102,11 +132,17 @@ impl Outputs {
 /// One constant of [`Constants`]; `F(k)` is the natural frequency f_{k+1}, `k < 3`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ConstantId {
+    /// [`Constants::f`]`[k]`.
     F(usize),
+    /// [`Constants::tau_d`].
     TauD,
+    /// [`Constants::tau_s`].
     TauS,
+    /// [`Constants::tau_l`].
     TauL,
+    /// [`Constants::ei`].
     Ei,
+    /// [`Constants::beta`].
     Beta,
 }
 

@@ -88,11 +88,14 @@ impl Default for Params {
 /// A parameter broke a rule of docs/model.md §1–§5. `parameter` is its FMI name.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ParamError {
+    /// The FMI name of the parameter.
     pub parameter: &'static str,
+    /// What is wrong with its value.
     pub message: String,
 }
 
 impl ParamError {
+    /// An error naming `parameter`.
     pub fn new(parameter: &'static str, message: String) -> ParamError {
         ParamError { parameter, message }
     }

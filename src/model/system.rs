@@ -20,14 +20,20 @@ pub const ENERGIES: usize = 7;
 /// The inputs: value at time t is `u + du·(t − t0)`, `f_tip + df_tip·(t − t0)`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Input {
+    /// Time the ramps start from, s.
     pub t0: f64,
+    /// Terminal voltage at `t0`, V.
     pub u: f64,
+    /// Slope of the terminal voltage, V/s.
     pub du: f64,
+    /// Tip force (x, y) at `t0`, N.
     pub f_tip: [f64; 2],
+    /// Slope of the tip force, N/s.
     pub df_tip: [f64; 2],
 }
 
 impl Input {
+    /// Voltage and tip force at time `t`.
     pub fn at(&self, t: f64) -> (f64, [f64; 2]) {
         let dt = t - self.t0;
         (
@@ -224,18 +230,22 @@ impl Actuator {
         })
     }
 
+    /// The validated parameters.
     pub fn params(&self) -> &Params {
         &self.params
     }
 
+    /// The constants calculated at u = 0.
     pub fn constants(&self) -> &Constants {
         &self.constants
     }
 
+    /// Drive the model with `input` from now on.
     pub fn set_input(&mut self, input: Input) {
         self.input = input;
     }
 
+    /// The input driving the model.
     pub fn input(&self) -> Input {
         self.input
     }

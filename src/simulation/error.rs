@@ -6,12 +6,16 @@
 pub enum SimError {
     /// A parameter broke a rule of docs/model.md §2.
     Param {
+        /// The FMI name of the parameter.
         parameter: &'static str,
+        /// What went wrong.
         message: String,
     },
     /// The integrator gave up; the state is the last accepted one, at `last_successful_time`.
     Solver {
+        /// What went wrong.
         message: String,
+        /// Time of the last accepted state, s.
         last_successful_time: f64,
     },
     /// Serialized bytes could not be read.

@@ -48,7 +48,9 @@ use numerics::Numerics;
 pub struct Experiment {
     /// Relative tolerance of the integrator; `None`: the `rtol` parameter.
     pub tolerance: Option<f64>,
+    /// Start time, s.
     pub start_time: f64,
+    /// Stop time, s, if the importer defined one (steps past it are refused).
     pub stop_time: Option<f64>,
 }
 
@@ -125,6 +127,7 @@ impl Simulation {
 
     // ---- configuration -------------------------------------------------------------
 
+    /// The parameters (validated by [`Simulation::prepare`]).
     pub fn params(&self) -> &Params {
         &self.params
     }
@@ -137,6 +140,7 @@ impl Simulation {
         &mut self.params
     }
 
+    /// Tolerance, start and stop time.
     pub fn experiment(&self) -> &Experiment {
         &self.experiment
     }
@@ -238,12 +242,14 @@ impl Simulation {
         Ok(())
     }
 
+    /// Whether the numerics exist ([`Simulation::prepare`] succeeded).
     pub fn is_initialized(&self) -> bool {
         self.initialized
     }
 
     // ---- inputs --------------------------------------------------------------------
 
+    /// The current value of an input.
     pub fn input(&self, which: InputVar) -> f64 {
         self.inputs[which.index()]
     }
@@ -258,6 +264,7 @@ impl Simulation {
         }
     }
 
+    /// The slope of an input over the next step (0 unless set).
     pub fn input_derivative(&self, which: InputVar) -> f64 {
         self.slopes[which.index()]
     }

@@ -63,9 +63,11 @@ fn rust_api_format() -> StateFormat<'static> {
 /// for messages) of one FMI layer. States of another magic or token are refused.
 #[derive(Clone, Copy, Debug)]
 pub struct StateFormat<'a> {
+    /// The first eight bytes of every state of this layer.
     pub magic: [u8; 8],
     /// What the token is called in messages ("GUID", "instantiationToken").
     pub token_name: &'a str,
+    /// The identity token (GUID or instantiationToken) a state must carry.
     pub token: &'a str,
 }
 

@@ -54,11 +54,6 @@ where
             piv: vec![0; dim],
         }
     }
-
-    /// The Jacobian last evaluated.
-    pub fn jacobian_matrix(&self) -> &DMatrix<f64> {
-        &self.jac
-    }
 }
 
 impl<F, J, T> OdeSystem for DenseSystem<F, J, T>

@@ -112,10 +112,13 @@ pub struct LookAhead {
     pub t_out: f64,
     /// Start and size of the last accepted step.
     pub t0: f64,
+    /// Size of the last accepted step.
     pub h: f64,
     /// State at the step start and the two dense-output coefficient vectors.
     pub y0: Vec<f64>,
+    /// First dense-output coefficient vector.
     pub d1: Vec<f64>,
+    /// Second dense-output coefficient vector.
     pub d2: Vec<f64>,
 }
 

@@ -20,11 +20,11 @@
 
 #![forbid(unsafe_code)]
 
-pub mod dense;
-pub mod look_ahead;
-pub mod rodas4;
+mod dense;
+mod look_ahead;
+mod rodas4;
 mod roots;
-pub mod state;
+mod state;
 
 pub use dense::DenseSystem;
 pub use look_ahead::LookAhead;
@@ -78,19 +78,52 @@ pub struct Stats {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SolverError {
     /// The step size fell below what the floating-point time can resolve.
-    StepSizeTooSmall { time: f64, h: f64 },
+    StepSizeTooSmall {
+        /// Time of the last accepted state.
+        time: f64,
+        /// The step size last tried.
+        h: f64,
+    },
     /// More than `max_steps` steps were needed in one `advance_to` call.
-    TooManySteps { time: f64, max_steps: u64 },
+    TooManySteps {
+        /// Time of the last accepted state.
+        time: f64,
+        /// The budget that was exhausted.
+        max_steps: u64,
+    },
     /// Too many consecutive rejections.
-    TooManyRejections { time: f64, rejections: u32 },
+    TooManyRejections {
+        /// Time of the last accepted state.
+        time: f64,
+        /// Rejections in a row.
+        rejections: u32,
+    },
     /// The iteration matrix stayed singular while the step was shrunk.
-    SingularMatrix { time: f64, h: f64 },
+    SingularMatrix {
+        /// Time of the last accepted state.
+        time: f64,
+        /// The step size last tried.
+        h: f64,
+    },
     /// `f` or the state became NaN or infinite and shrinking the step did not help.
-    NonFinite { time: f64 },
+    NonFinite {
+        /// Time of the last accepted state.
+        time: f64,
+    },
     /// `t_end` lies before the current time, or is not finite.
-    InvalidTarget { time: f64, t_end: f64 },
+    InvalidTarget {
+        /// Time of the last accepted state.
+        time: f64,
+        /// The target asked for.
+        t_end: f64,
+    },
     /// The system's dimension differs from the integrator's.
-    DimensionMismatch { expected: usize, got: usize },
+    DimensionMismatch {
+        /// The integrator's dimension.
+        expected: usize,
+        /// The system's dimension.
+        got: usize,
+    },
 }
 
 impl std::fmt::Display for SolverError {
@@ -124,6 +157,8 @@ impl std::error::Error for SolverError {}
 /// Error weights: component `i` is measured against `atol[i] + rtol·|y_i|`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tolerances {
+    /// Relative tolerance.
     pub rtol: f64,
+    /// Absolute tolerance of each component.
     pub atol: Vec<f64>,
 }

@@ -237,6 +237,7 @@ impl Rodas4 {
         }
     }
 
+    /// Number of states.
     pub fn dim(&self) -> usize {
         self.dim
     }
@@ -251,6 +252,7 @@ impl Rodas4 {
         self.ctl.h
     }
 
+    /// The error weights in use.
     pub fn tolerances(&self) -> &Tolerances {
         &self.tol
     }

@@ -35,7 +35,8 @@ pub struct IntegratorState {
     pub h_acc: f64,
     /// Error norm of the last accepted step, at least 1e-2 (Gustafsson predictor memory).
     pub err_acc: f64,
-    /// Controller flags: [`FLAG_HISTORY`], [`FLAG_REJECTED`], [`FLAG_NEED_INIT`].
+    /// Controller flags (bits): 1 a step history exists, 2 the last step was rejected,
+    /// 4 the next step must estimate its initial size.
     pub flags: u64,
     /// Cumulative work counters.
     pub stats: Stats,

@@ -1,5 +1,5 @@
 //! The FMU through its C ABI exactly as an importer calls it (the `extern "C"` functions
-//! of `trilayer_fmu::fmi2::exports`), with a recording logger that keeps every message
+//! of `fmi2Functions.h`, declared in [`crate::abi2`]), with a recording logger that keeps every message
 //! together with the componentEnvironment it arrived with. The unsafe C calls are wrapped
 //! here once, each with its SAFETY argument, so that the tests read as plain Rust.
 
@@ -11,13 +11,12 @@ use std::ffi::{c_char, c_int, c_void, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
-use trilayer_fmu::fmi2::exports::*;
-use trilayer_fmu::fmi2::types::*;
+use crate::abi2::*;
 use trilayer_fmu::variables::by_name;
 
 use crate::logger::{self, SinkFn};
 
-pub use trilayer_fmu::fmi2::types::fmi2Status::{self, *};
+pub use crate::abi2::fmi2Status::{self, *};
 
 /// One logger call.
 #[derive(Clone, Debug, PartialEq)]

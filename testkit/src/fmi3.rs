@@ -1,5 +1,5 @@
 //! The FMI 3.0 FMU through its C ABI exactly as an importer calls it (the `extern "C"`
-//! functions of `trilayer_fmu::fmi3`), with a recording `logMessage` that keeps every
+//! functions of `fmi3Functions.h`, declared in [`crate::abi3`]), with a recording `logMessage` that keeps every
 //! message with the instanceEnvironment it arrived with. FMI 3.0's logger is not
 //! variadic, so it is a plain Rust `extern "C"` function here.
 
@@ -9,10 +9,9 @@ use std::ffi::{c_char, CStr, CString};
 use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
-use trilayer_fmu::fmi3::exports::*;
-use trilayer_fmu::fmi3::types::*;
+use crate::abi3::*;
 
-pub use trilayer_fmu::fmi3::types::fmi3Status::{self, *};
+pub use crate::abi3::fmi3Status::{self, *};
 
 /// One logMessage call.
 #[derive(Clone, Debug, PartialEq)]
@@ -64,7 +63,7 @@ pub unsafe extern "C" fn record(
 }
 
 pub fn token() -> CString {
-    CString::new(trilayer_fmu::fmi3::instance::instantiation_token()).expect("no NUL")
+    CString::new(trilayer_fmu::interface::instantiation_token()).expect("no NUL")
 }
 
 /// One FMI 3.0 instance, driven through the C ABI; freed on drop.

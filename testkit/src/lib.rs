@@ -1,6 +1,8 @@
 //! The shared test code of the trilayer FMU (not published): one crate instead of modules
 //! copied or `#[path]`-included into every test binary.
 //!
+//! - [`abi2`], [`abi3`]: the C types and the exported functions of FMI 2.0 and FMI 3.0,
+//!   declared from the standard's headers as an importer declares them;
 //! - [`fmi`], [`fmi3`]: the FMI 2.0 and FMI 3.0 FMUs driven through their C ABIs as an
 //!   importer drives them ([`fmi::Fmu`], [`fmi3::Fmu3`]);
 //!   the FMI 2.0 one records through a real C-variadic logger ([`logger`]).
@@ -14,6 +16,8 @@
 //! Test code, not FMU code: the unsafe calls of the C ABI are wrapped here once, each with
 //! its SAFETY argument, so that the tests read as plain Rust.
 
+pub mod abi2;
+pub mod abi3;
 pub mod alloc;
 pub mod fmi;
 pub mod fmi3;
@@ -24,3 +28,7 @@ pub mod ode;
 mod rng;
 
 pub use rng::Rng;
+
+// The FMU's exports are reached through `extern "C"` declarations only ([`abi2`],
+// [`abi3`]): this keeps its rlib linked into every test binary.
+use trilayer_fmu as _;

@@ -10,9 +10,7 @@
 
 use std::ffi::c_int;
 
-use trilayer_fmu::fmi2::types::{
-    fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2String,
-};
+use crate::abi2::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status, fmi2String};
 
 extern "C" {
     /// src/logger.c: `void trilayer_testkit_logger(fmi2ComponentEnvironment,

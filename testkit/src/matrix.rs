@@ -15,9 +15,8 @@ use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::ptr::null_mut;
 
+use crate::abi2::*;
 pub use crate::fmi::*;
-use trilayer_fmu::fmi2::exports::*;
-use trilayer_fmu::fmi2::types::*;
 
 /// Where the instance is when the call is made.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

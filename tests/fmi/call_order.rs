@@ -5,8 +5,7 @@
 
 use std::ptr::null_mut;
 
-use trilayer_fmu::fmi2::exports::*;
-use trilayer_fmu::fmi2::types::*;
+use trilayer_testkit::abi2::*;
 use trilayer_testkit::fmi::*;
 
 #[derive(Clone, Copy, Debug)]

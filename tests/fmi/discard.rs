@@ -6,8 +6,8 @@
 //! Scenario: an undamped beam (zeta = 0, n = 1, f_1 ≈ 15 Hz) asked to step 10^4 s at
 //! once; resolving ~10^5 oscillations needs more than the per-doStep step limit.
 
-use trilayer_fmu::fmi2::exports::fmi2GetBooleanStatus;
-use trilayer_fmu::fmi2::types::*;
+use trilayer_testkit::abi2::fmi2GetBooleanStatus;
+use trilayer_testkit::abi2::*;
 use trilayer_testkit::fmi::*;
 
 #[test]

@@ -15,8 +15,8 @@ use std::collections::BTreeSet;
 use std::ffi::CString;
 use std::path::PathBuf;
 
-use trilayer_fmu::fmi2::types::FMI2_CS_FUNCTION_NAMES;
-use trilayer_fmu::fmi3::types::FMI3_FUNCTION_NAMES;
+use trilayer_fmu::interface::FMI2_CS_FUNCTION_NAMES;
+use trilayer_fmu::interface::FMI3_FUNCTION_NAMES;
 
 #[cfg(unix)]
 fn cdylib() -> PathBuf {

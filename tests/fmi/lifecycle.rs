@@ -5,11 +5,10 @@
 use std::ffi::{c_char, CStr};
 use std::ptr::{null, null_mut};
 
-use trilayer_fmu::fmi2::exports::*;
-use trilayer_fmu::fmi2::types::*;
 use trilayer_fmu::model::Params;
 use trilayer_fmu::simulation::Simulation;
 use trilayer_fmu::variables::{variables, InputVar, Slot};
+use trilayer_testkit::abi2::*;
 use trilayer_testkit::fmi::*;
 
 /// The outputs of a `Simulation`, in the order of [`output_vrs`].

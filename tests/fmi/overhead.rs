@@ -3,10 +3,10 @@
 //! of all outputs) next to the same step on the safe `Simulation`. Run with
 //! `cargo test --profile opt --test fmi overhead:: -- --ignored --nocapture`.
 
-use trilayer_fmu::fmi2::exports::fmi2GetReal;
 use trilayer_fmu::model::Params;
 use trilayer_fmu::simulation::Simulation;
 use trilayer_fmu::variables::InputVar;
+use trilayer_testkit::abi2::fmi2GetReal;
 use trilayer_testkit::fmi::*;
 
 fn drive(t: f64) -> f64 {

@@ -5,7 +5,7 @@
 
 use std::ptr::null_mut;
 
-use trilayer_fmu::fmi2::types::*;
+use trilayer_testkit::abi2::*;
 use trilayer_testkit::fmi::*;
 
 fn u_at(k: usize) -> f64 {
@@ -60,7 +60,7 @@ fn get_and_set_state_continue_bit_for_bit() {
 }
 
 // The export, under a name that does not clash with the helper method.
-use trilayer_fmu::fmi2::exports::fmi2GetFMUstate as fmi2GetFMUstate_;
+use trilayer_testkit::abi2::fmi2GetFMUstate as fmi2GetFMUstate_;
 
 #[test]
 fn serialized_state_continues_in_another_instance() {
@@ -164,7 +164,7 @@ fn serialized_state_continues_in_another_process() {
 /// Recompute the trailing FNV-1a checksum after editing `bytes`.
 fn reseal(bytes: &mut [u8]) {
     let n = bytes.len() - 8;
-    let sum = trilayer_fmu::fmi2::fmu_state::fnv1a64(&bytes[..n]);
+    let sum = trilayer_fmu::fnv::fnv1a64(&bytes[..n]);
     bytes[n..].copy_from_slice(&sum.to_le_bytes());
 }
 
@@ -238,7 +238,7 @@ fn null_and_foreign_state_handles_are_refused() {
         "fmi2SetFMUstate: argument FMUstate is not an FMU state of this FMU (or was freed)"
     );
     // SAFETY: NULL pointer-to-handle is what is tested.
-    let s = unsafe { trilayer_fmu::fmi2::exports::fmi2FreeFMUstate(a.c, null_mut()) };
+    let s = unsafe { trilayer_testkit::abi2::fmi2FreeFMUstate(a.c, null_mut()) };
     assert_eq!(s, fmi2Error);
     assert_eq!(
         a.last_message(),

@@ -6,11 +6,9 @@
 
 use std::ptr::{null, null_mut};
 
-use trilayer_fmu::fmi3::exports::*;
-use trilayer_fmu::fmi3::exports_other::*;
-use trilayer_fmu::fmi3::state_machine::{Call, MachineState};
-use trilayer_fmu::fmi3::types::*;
+use trilayer_fmu::interface::{Fmi3Call as Call, Fmi3State as MachineState};
 use trilayer_fmu::variables::by_name;
+use trilayer_testkit::abi3::*;
 use trilayer_testkit::fmi3::*;
 
 /// Call `call` on `c` with valid arguments (an FMU state of this instance where one is
@@ -163,7 +161,7 @@ fn invoke(
 
 /// The FMU's time through fmi3GetFloat64 of `time` (so DoStep gets a valid point).
 fn time_of(c: fmi3Instance) -> f64 {
-    let vr = trilayer_fmu::fmi3::dispatch::time_value_reference();
+    let vr = trilayer_fmu::interface::time_value_reference();
     let mut t = 0.0;
     // SAFETY: one value reference, one value.
     unsafe { fmi3GetFloat64(c, &vr, 1, &mut t, 1) };

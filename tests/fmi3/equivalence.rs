@@ -3,7 +3,7 @@
 //! point — for the default experiment (the ±1.1 V, 0.1 Hz square wave for 20 s at 0.01 s,
 //! tolerance 1e-6), a tip-force scenario and a pre-curved beam (κ₀).
 
-use trilayer_fmu::fmi2::types::fmi2Status::{fmi2OK, fmi2Warning};
+use trilayer_testkit::abi2::fmi2Status::{fmi2OK, fmi2Warning};
 use trilayer_testkit::fmi::{bits, output_vrs, vr, Fmu};
 use trilayer_testkit::fmi3::*;
 

@@ -4,9 +4,8 @@
 
 use std::ptr::null;
 
-use trilayer_fmu::fmi3::dispatch::time_value_reference;
-use trilayer_fmu::fmi3::exports::*;
-use trilayer_fmu::fmi3::exports_other::*;
+use trilayer_fmu::interface::time_value_reference;
+use trilayer_testkit::abi3::*;
 use trilayer_testkit::fmi::vr;
 use trilayer_testkit::fmi3::*;
 

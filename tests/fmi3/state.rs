@@ -3,7 +3,7 @@
 //! for bit, and a state deserialized into a fresh, never initialized instance that
 //! restores and steps (what fmusim's --initial-fmu-state-file does).
 
-use trilayer_fmu::fmi2::types::fmi2Status::{fmi2Error, fmi2OK};
+use trilayer_testkit::abi2::fmi2Status::{fmi2Error, fmi2OK};
 use trilayer_testkit::fmi::{bits, output_vrs, vr, Fmu};
 use trilayer_testkit::fmi3::*;
 

@@ -4,8 +4,8 @@
 //! run continued in smaller steps ([`step_or_recover`]). Work per fmi2DoStep is bounded
 //! by the solver's step-count limit, which `step_count_limit_ends_a_hopeless_step` hits.
 
-use trilayer_fmu::fmi2::exports::fmi2GetBooleanStatus;
-use trilayer_fmu::fmi2::types::*;
+use trilayer_testkit::abi2::fmi2GetBooleanStatus;
+use trilayer_testkit::abi2::*;
 use trilayer_testkit::fmi::*;
 
 /// One communication step from `t` by `h`. On fmi2Discard: the reason is logged with

@@ -213,6 +213,6 @@ fn write_seed_corpus() {
     write("fmu_state", "framed_short", &framed[..40]);
 }
 
-fn harness_ok() -> trilayer_fmu::fmi2::types::fmi2Status {
-    trilayer_fmu::fmi2::types::fmi2Status::fmi2OK
+fn harness_ok() -> trilayer_testkit::abi2::fmi2Status {
+    trilayer_testkit::abi2::fmi2Status::fmi2OK
 }

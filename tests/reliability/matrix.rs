@@ -5,8 +5,7 @@
 
 use std::ptr::{null, null_mut};
 
-use trilayer_fmu::fmi2::exports::*;
-use trilayer_fmu::fmi2::types::*;
+use trilayer_testkit::abi2::*;
 use trilayer_testkit::case;
 use trilayer_testkit::matrix::{After::*, Setup::*, *};
 
@@ -143,7 +142,7 @@ fn forged_step_limit(f: &Fmu, limit: u64) -> Vec<u8> {
     assert_eq!(at.len(), 1, "the step limit appears once in the bytes");
     b[at[0]..at[0] + 8].copy_from_slice(&limit.to_le_bytes());
     let end = b.len() - 8;
-    let sum = trilayer_fmu::fmi2::fmu_state::fnv1a64(&b[..end]);
+    let sum = trilayer_fmu::fnv::fnv1a64(&b[..end]);
     b[end..].copy_from_slice(&sum.to_le_bytes());
     b
 }

@@ -3,8 +3,8 @@
 
 use std::time::Instant;
 
-use trilayer_fmu::model::scale::FORCE_FAR;
 use trilayer_fmu::model::Params;
+use trilayer_fmu::model::FORCE_FAR;
 use trilayer_fmu::simulation::{step_budget, Simulation, DEFAULT_MAX_STEPS};
 use trilayer_fmu::variables::InputVar;
 use trilayer_testkit::fmi::*;

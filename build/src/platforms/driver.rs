@@ -109,7 +109,7 @@ fn compile(platform: Platform, fmi: Fmi) -> Result<PathBuf> {
 fn experiment_args_for(fmi: Fmi) -> Vec<String> {
     let mut args = experiment_args();
     if fmi == Fmi::V3 {
-        args[0] = trilayer_fmu::fmi3::instance::instantiation_token();
+        args[0] = trilayer_fmu::interface::instantiation_token();
     }
     args
 }

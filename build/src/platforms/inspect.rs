@@ -12,8 +12,8 @@ use std::collections::BTreeSet;
 use std::path::Path;
 use std::process::Command;
 
-use trilayer_fmu::fmi2::types::FMI2_CS_FUNCTION_NAMES;
-use trilayer_fmu::fmi3::types::FMI3_FUNCTION_NAMES;
+use trilayer_fmu::interface::FMI2_CS_FUNCTION_NAMES;
+use trilayer_fmu::interface::FMI3_FUNCTION_NAMES;
 
 use super::macho::{self, CPU_TYPE_ARM64, CS_ADHOC, MH_DYLIB};
 use super::{Platform, MACOS_MIN_ARM64, MACOS_MIN_X86_64};

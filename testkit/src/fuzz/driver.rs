@@ -10,10 +10,9 @@ use std::cell::{Cell, RefCell};
 use std::ffi::{c_int, c_void, CStr, CString};
 use std::ptr::null_mut;
 
-use trilayer_fmu::fmi2::exports::*;
-use trilayer_fmu::fmi2::types::fmi2Status::{self, *};
-use trilayer_fmu::fmi2::types::*;
-use trilayer_fmu::fmi2::LOG_CATEGORIES;
+use crate::abi2::fmi2Status::{self, *};
+use crate::abi2::*;
+use trilayer_fmu::interface::LOG_CATEGORIES;
 
 use crate::logger::{self, SinkFn};
 

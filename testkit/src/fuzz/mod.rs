@@ -21,11 +21,10 @@ mod driver;
 use std::ffi::CStr;
 use std::ptr::null_mut;
 
+use crate::abi2::fmi2Status::{self, *};
+use crate::abi2::*;
 pub use driver::*;
-use trilayer_fmu::fmi2::exports::*;
-use trilayer_fmu::fmi2::fmu_state::fnv1a64;
-use trilayer_fmu::fmi2::types::fmi2Status::{self, *};
-use trilayer_fmu::fmi2::types::*;
+use trilayer_fmu::fnv::fnv1a64;
 use trilayer_fmu::variables::{variables, Start};
 
 // ---- target (a): DeSerializeFMUstate of arbitrary bytes -------------------------------------

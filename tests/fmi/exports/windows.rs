@@ -4,8 +4,8 @@
 use std::collections::BTreeSet;
 use std::ffi::{c_char, c_void, CStr, CString};
 
-use trilayer_fmu::fmi2::types::FMI2_CS_FUNCTION_NAMES;
-use trilayer_fmu::fmi3::types::FMI3_FUNCTION_NAMES;
+use trilayer_fmu::interface::FMI2_CS_FUNCTION_NAMES;
+use trilayer_fmu::interface::FMI3_FUNCTION_NAMES;
 
 #[link(name = "kernel32")]
 extern "system" {
