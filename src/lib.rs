@@ -1,19 +1,27 @@
-//! TrilayerActuator: an FMI 2.0 Co-Simulation FMU of an ultrathin conducting-polymer
-//! trilayer actuator (PEDOT / NBR-PEO / PEDOT), after Nguyen et al., "Non-linear dynamic
-//! modeling of ultrathin conducting polymer actuators including inertial effects".
+//! TrilayerActuator: an FMI 2.0 / FMI 3.0 Co-Simulation FMU of an ultrathin
+//! conducting-polymer trilayer actuator (PEDOT / NBR-PEO / PEDOT), after Nguyen et al.,
+//! "Non-linear dynamic modeling of ultrathin conducting polymer actuators including
+//! inertial effects".
 //!
-//! Module map:
-//! - [`model`]: the physics (docs/model.md), safe Rust, usable without FMI;
-//! - [`solver`]: the stiff Rosenbrock integrator, safe Rust, knows no physics;
-//! - [`simulation`]: the FMI-neutral core of one instance: parameters, experiment, inputs,
-//!   numerics (model + solver, outputs computed when read) and the one FMU-state codec;
-//! - [`variables`]: the single source of truth for every FMI variable;
-//! - [`interface`]: the rest of the interface: model identifier, version, capabilities,
-//!   the default experiment and its drive;
-//! - [`fnv`]: the FNV-1a hash (GUID, FMU-state checksum);
-//! - `fmi2`, `fmi3`: the C ABIs of FMI 2.0 and FMI 3.0 (one library exports both), the
-//!   modules allowed raw-pointer code, knowing no physics. Every other
-//!   module carries `#![forbid(unsafe_code)]`.
+//! The library is the FMU's shared library (its C symbols `fmi2…` and `fmi3…`) and, as an
+//! rlib, the same model for Rust:
+//! - [`simulation`]: [`simulation::Simulation`], the FMI-neutral core of one instance:
+//!   parameters, experiment, inputs, numerics (model + solver, outputs computed when read)
+//!   and the one FMU-state codec; its errors are [`simulation::SimError`];
+//! - [`model`]: the physics (docs/model.md), usable without FMI: [`model::Params`],
+//!   [`model::Outputs`], the inputs ([`model::InputVar`], [`model::Input`]) and
+//!   [`model::Actuator`], the model as an [`solver::OdeSystem`];
+//! - [`solver`]: the stiff Rosenbrock integrator [`solver::Rodas4`], which knows no physics,
+//!   for any [`solver::OdeSystem`] (also one of your own, e.g. a [`solver::DenseSystem`]);
+//! - [`variables`]: every FMI variable, written once; [`interface`]: the other interface
+//!   facts (model identifier, version, capabilities, the default experiment and its drive,
+//!   the log categories, the exported C functions);
+//! - [`fnv`]: the FNV-1a hash (GUID, FMU-state checksum).
+//!
+//! The C ABIs of FMI 2.0 and FMI 3.0 (`src/fmi2/`, `src/fmi3/`, one library exports both)
+//! have no Rust API: an importer, and the tests, reach them through the exported symbols
+//! only. They are the only modules allowed raw-pointer code and know no physics; every
+//! other module carries `#![forbid(unsafe_code)]`.
 
 #![warn(missing_docs)]
 

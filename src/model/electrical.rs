@@ -209,7 +209,8 @@ impl Line {
     }
 
     /// Whether the inversion uses the verified two-step Newton path (see `fast`).
-    pub fn fast_inversion(&self) -> bool {
+    #[cfg(test)]
+    pub(crate) fn fast_inversion(&self) -> bool {
         self.fast
     }
 
@@ -441,8 +442,9 @@ impl Line {
         }
     }
 
-    /// The KCL residual of node i at the last `eval` (for tests): inflow minus outflow.
-    pub fn kcl_residual(&self, i: usize) -> f64 {
+    /// The KCL residual of node i at the last `eval` (unit tests): inflow minus outflow.
+    #[cfg(test)]
+    pub(crate) fn kcl_residual(&self, i: usize) -> f64 {
         let out_next = if i + 1 < self.n {
             self.i_rail[i + 1]
         } else {

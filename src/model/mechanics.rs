@@ -21,8 +21,6 @@ pub struct Chain {
     /// Lengths L_1..L_n of the moving RFEs (index 0 = RFE_1) and L_0 of the clamped one.
     pub len: Vec<f64>,
     pub l0: f64,
-    /// Masses m_1..m_n.
-    pub mass: Vec<f64>,
     /// Constant inertia coefficients a_jk (row-major n×n).
     pub a: Vec<f64>,
     /// Their generators: a_jk = L_j w_k for j < k, w_k = L_k (Σ_{i>k} m_i + ½ m_k).
@@ -73,7 +71,6 @@ impl Chain {
             n,
             len,
             l0: seg / 2.0,
-            mass,
             a,
             w,
             phi: z.clone(),
@@ -341,8 +338,9 @@ impl Chain {
         }
     }
 
-    /// Coriolis and centrifugal terms in θ, e(θ, θ̇) = Sᵀ c(φ, φ̇), for tests.
-    pub fn coriolis_theta(&mut self, theta: &[f64], omega: &[f64], out: &mut [f64]) {
+    /// Coriolis and centrifugal terms in θ, e(θ, θ̇) = Sᵀ c(φ, φ̇), for the unit tests.
+    #[cfg(test)]
+    pub(crate) fn coriolis_theta(&mut self, theta: &[f64], omega: &[f64], out: &mut [f64]) {
         self.configure(theta, Some(omega));
         self.assemble();
         let mut acc = 0.0;

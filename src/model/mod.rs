@@ -34,8 +34,11 @@ mod system;
 mod system_jacobian;
 mod trig;
 
+#[cfg(test)]
+mod tests;
+
 pub use input::InputVar;
-pub use laws::{ClampEvents, Laws};
+pub use laws::ClampEvents;
 pub use outputs::{ConstantId, Constants, OutputId, Outputs, STATIONS};
 pub use params::{ParamError, Params, N_MAX};
 pub use scale::FORCE_FAR;

@@ -479,19 +479,28 @@ impl Actuator {
         self.line.v[n - 1]
     }
 
-    /// The material laws.
-    pub fn laws(&self) -> &Laws {
+    /// The charge of one cell at cell voltage `u`, C: the secant law Q(u) = C_cell(u)·u
+    /// (odd in u). The state holds these charges first (`y[0..n]`, see `initial_state`).
+    pub fn cell_charge(&self, u: f64) -> f64 {
+        self.line.charge(&self.laws, u)
+    }
+
+    /// The material laws (unit tests).
+    #[cfg(test)]
+    pub(crate) fn laws(&self) -> &Laws {
         &self.laws
     }
 
-    /// Read access to the electrical line after an `outputs`/`rhs` evaluation (tests).
-    pub fn line(&self) -> &Line {
+    /// Read access to the electrical line after an `outputs`/`rhs` evaluation (unit tests).
+    #[cfg(test)]
+    pub(crate) fn line(&self) -> &Line {
         &self.line
     }
 
-    /// The chain (tests: mass matrix, Coriolis terms). The caller may reconfigure it, so
-    /// the next `evaluate` recomputes everything.
-    pub fn chain_mut(&mut self) -> &mut Chain {
+    /// The chain (unit tests: mass matrix, Coriolis terms). The caller may reconfigure it,
+    /// so the next `evaluate` recomputes everything.
+    #[cfg(test)]
+    pub(crate) fn chain_mut(&mut self) -> &mut Chain {
         self.cache_valid = false;
         &mut self.chain
     }

@@ -38,7 +38,8 @@ mod state_codec;
 
 pub use error::SimError;
 pub use numerics::{step_budget, BUDGET_BASE, BUDGET_PER_SECOND, DEFAULT_MAX_STEPS};
-pub use state_codec::{fnv1a64, StateFormat, FORMAT_VERSION, RUST_API_MAGIC};
+pub(crate) use state_codec::StateFormat;
+pub use state_codec::{FORMAT_VERSION, RUST_API_MAGIC};
 
 use crate::model::{Constants, InputVar, Outputs, Params};
 use crate::solver::{Rodas4, Stats};

@@ -36,6 +36,7 @@
 
 use std::sync::LazyLock;
 
+use crate::fnv::fnv1a64;
 use crate::model::Input;
 use crate::solver::{IntegratorState, LookAhead, Stats};
 use crate::variables::{variables, Slot};
@@ -80,16 +81,6 @@ impl StateFormat<'static> {
     }
 }
 
-/// FNV-1a, 64 bit: written out here because it is five lines and needs no dependency.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for &b in bytes {
-        h ^= u64::from(b);
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
-}
-
 /// The parameter rows of the variable table, in table order.
 fn parameter_rows() -> impl Iterator<Item = (&'static str, &'static Slot)> {
     variables()
@@ -106,7 +97,7 @@ fn parameter_rows() -> impl Iterator<Item = (&'static str, &'static Slot)> {
 impl Simulation {
     /// The complete state in the format of src/simulation/state_codec.rs, with the
     /// caller's `layer` byte (its own state, e.g. the FMI state machine).
-    pub fn serialize_as(&self, format: &StateFormat, layer: u8) -> Vec<u8> {
+    pub(crate) fn serialize_as(&self, format: &StateFormat, layer: u8) -> Vec<u8> {
         let payload = self.payload(layer);
         let mut w = Writer(Vec::with_capacity(payload.len() + 72));
         w.0.extend_from_slice(&format.magic);
@@ -200,7 +191,7 @@ impl Simulation {
     /// Read bytes written by [`Simulation::serialize`] with the same `format`; returns
     /// the simulation and the caller's layer byte. `Err` ([`SimError::State`]) says what
     /// was wrong with the bytes.
-    pub fn deserialize_as(
+    pub(crate) fn deserialize_as(
         bytes: &[u8],
         format: &StateFormat,
     ) -> Result<(Simulation, u8), SimError> {

@@ -25,6 +25,8 @@ mod look_ahead;
 mod rodas4;
 mod roots;
 mod state;
+#[cfg(test)]
+mod tests;
 
 pub use dense::DenseSystem;
 pub use look_ahead::LookAhead;

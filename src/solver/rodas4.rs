@@ -468,9 +468,14 @@ impl Rodas4 {
         Ok(())
     }
 
-    /// One step of exactly `h` without error control (for order tests). Returns the
+    /// One step of exactly `h` without error control (for the order tests). Returns the
     /// error estimate's weighted norm. The controller memory is left alone.
-    pub fn step_fixed<S: OdeSystem>(&mut self, sys: &mut S, h: f64) -> Result<f64, SolverError> {
+    #[cfg(test)]
+    pub(crate) fn step_fixed<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        h: f64,
+    ) -> Result<f64, SolverError> {
         if sys.dim() != self.dim {
             return Err(SolverError::DimensionMismatch {
                 expected: self.dim,

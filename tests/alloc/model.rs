@@ -29,7 +29,7 @@ fn evaluations_do_not_allocate() {
             let mut y = vec![0.0; dim];
             a.initial_state(&mut y);
             for i in 0..n {
-                y[i] = a.line().charge(a.laws(), 0.2 + 1.5 * i as f64 / n as f64);
+                y[i] = a.cell_charge(0.2 + 1.5 * i as f64 / n as f64);
                 y[n + i] += 0.2;
             }
             let mut f = vec![0.0; dim];

@@ -1,6 +1,6 @@
 //! The look-ahead across communication points (`Rodas4::advance_past`, src/solver/
-//! look_ahead.rs) and its use by `Simulation::do_step`: the continuous extension is exact at
-//! the step ends and of order 3 inside; a grid of output points is served from it with the
+//! look_ahead.rs) and its use by `Simulation::do_step` (the continuous extension's order at
+//! a fixed step is a unit test in src/solver/tests.rs): a grid of output points is served from it with the
 //! accuracy of the steps; a restored look-ahead continues bit for bit; an input change lands
 //! the integrator on the communication point; and on the trilayer model a run on a 0.01 s
 //! grid agrees with one long do_step per half period and with an rtol 1e-12 reference.
@@ -48,41 +48,6 @@ fn prothero_robinson(lambda: f64) -> impl OdeSystem {
 }
 
 use trilayer_testkit::ode::van_der_pol;
-
-#[test]
-fn continuous_extension_is_exact_at_the_ends_and_third_order_inside() {
-    // One step of h from t = 0.3; the extension's error at the midpoint is O(h⁴) (order 3),
-    // so halving h divides it by ~16.
-    let mid_error = |h: f64| {
-        let mut sys = oscillator();
-        let mut s = Rodas4::new(2, tol(1e-6, 1e-6, 2));
-        let y0 = [0.3f64.sin(), 0.3f64.cos()];
-        s.reset(0.3, &y0);
-        s.step_fixed(&mut sys, h).unwrap();
-        let mut out = [0.0; 2];
-        assert!(s.dense_output(0.3, &mut out));
-        assert_eq!(bits(&out), bits(&y0), "θ = 0 is the step start");
-        assert!(s.dense_output(0.3 + h, &mut out));
-        // θ = (t − t0)/h may differ from 1 in the last bit: compare to rounding.
-        for (a, b) in out.iter().zip(s.y()) {
-            assert!((a - b).abs() <= 4.0 * f64::EPSILON, "θ = 1 is the step end");
-        }
-        let tm = 0.3 + 0.5 * h;
-        assert!(s.dense_output(tm, &mut out));
-        (out[0] - tm.sin()).abs().max((out[1] - tm.cos()).abs())
-    };
-    let e: Vec<f64> = [0.1, 0.05, 0.025, 0.0125]
-        .iter()
-        .map(|&h| mid_error(h))
-        .collect();
-    for w in e.windows(2) {
-        let order = (w[0] / w[1]).log2();
-        assert!((3.5..4.6).contains(&order), "local order {order}: {e:?}");
-    }
-    // Nothing to interpolate before a first step.
-    let s = Rodas4::new(2, tol(1e-6, 1e-6, 2));
-    assert!(!s.dense_output(0.0, &mut [0.0; 2]));
-}
 
 /// Max error against `exact` over a grid of `points` output points up to `t_end`, and the
 /// accepted steps, with `advance_past` (ahead) or `advance_to` (landing on every point).

@@ -1,6 +1,7 @@
-//! Rodas4 against exact solutions and published reference values: the order of the
-//! method and of its error estimate, L-stability, stiff benchmarks (Robertson, Van der
-//! Pol), exact landing on stop times, and the restart after a discontinuity.
+//! Rodas4 against exact solutions and published reference values: stiff benchmarks
+//! (Robertson, Van der Pol), exact landing on stop times, the step size carried across
+//! calls, and the restart after a discontinuity. (The order of the method and of its error
+//! estimate and L-stability are unit tests in src/solver/tests.rs: they need fixed steps.)
 
 use std::cell::Cell;
 use std::rc::Rc;
@@ -24,70 +25,6 @@ fn prothero_robinson(lambda: f64) -> impl OdeSystem {
         move |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = lambda,
         move |t: f64, _y: &[f64], d: &mut [f64]| d[0] = -lambda * t.cos() - t.sin(),
     )
-}
-
-fn fixed_step_error(lambda: f64, steps: usize) -> f64 {
-    let mut sys = prothero_robinson(lambda);
-    let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
-    s.reset(0.0, &[0.0]);
-    let h = 1.0 / steps as f64;
-    for _ in 0..steps {
-        s.step_fixed(&mut sys, h).unwrap();
-    }
-    (s.y()[0] - s.t().sin()).abs()
-}
-
-#[test]
-fn global_error_is_fourth_order_at_fixed_steps() {
-    // error(h) / error(h/2) → 2⁴ = 16 for a 4th-order method.
-    let e: Vec<f64> = [10, 20, 40, 80]
-        .iter()
-        .map(|&m| fixed_step_error(-1.0, m))
-        .collect();
-    for w in e.windows(2) {
-        let order = (w[0] / w[1]).log2();
-        assert!(
-            (3.8..4.3).contains(&order),
-            "observed order {order}, errors {e:?}"
-        );
-    }
-}
-
-#[test]
-fn error_estimate_is_the_local_error_of_the_third_order_solution() {
-    // One step from t = 0: the estimate k_6 is O(h⁴), so halving h divides it by ~16.
-    let est = |h: f64| {
-        let mut sys = prothero_robinson(-1.0);
-        let mut s = Rodas4::new(1, tol(1.0, 0.0, 1));
-        s.reset(0.5, &[0.5f64.sin()]);
-        // rtol 1, atol 0: the norm is |k_6| / max(|y|, |y_new|) — purely relative.
-        s.step_fixed(&mut sys, h).unwrap()
-    };
-    let (a, b, c) = (est(0.05), est(0.025), est(0.0125));
-    for (x, y) in [(a, b), (b, c)] {
-        let order = (x / y).log2();
-        assert!(
-            (3.6..4.4).contains(&order),
-            "estimate order {order}: {a} {b} {c}"
-        );
-    }
-}
-
-#[test]
-fn stiff_limit_is_damped_l_stability() {
-    // y' = λ y with λh = −1e8: an L-stable method's R(z) → 0 as z → −∞.
-    let mut sys = DenseSystem::new(
-        1,
-        |_t: f64, y: &[f64], f: &mut [f64]| f[0] = -1e8 * y[0],
-        |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = -1e8,
-    );
-    let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
-    s.reset(0.0, &[1.0]);
-    s.step_fixed(&mut sys, 1.0).unwrap();
-    assert!(s.y()[0].abs() < 1e-6, "R(-1e8) = {}", s.y()[0]);
-    // And the stiff Prothero–Robinson problem stays accurate at steps far above 1/|λ|.
-    let e = fixed_step_error(-1e6, 20);
-    assert!(e < 1e-9, "stiff Prothero–Robinson error {e}");
 }
 
 fn robertson() -> impl OdeSystem {

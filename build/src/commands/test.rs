@@ -232,6 +232,19 @@ pub fn test() -> Result<()> {
             "clippy is not installed: rustup component add clippy",
         )
     });
+    // The FMU crate's rustdoc: every public item documented (`#![warn(missing_docs)]`), no
+    // broken or private intra-doc link. Only the crate itself, with the tests' profile, so
+    // that it reuses their dependency builds.
+    steps.push(Step::run("cargo doc", || {
+        run(cargo().env("RUSTDOCFLAGS", "-D warnings").args([
+            "doc",
+            "--no-deps",
+            "-p",
+            "trilayer-fmu",
+            "--profile",
+            "opt",
+        ]))
+    }));
     steps.push(Step::run("cargo test", || {
         run(cargo().args(["test", "--profile", "opt", "--workspace"]))
     }));

@@ -4,10 +4,10 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations
 
-use trilayer_fmu::model::{Actuator, Input, Outputs, Params};
-use trilayer_fmu::solver::OdeSystem;
+use crate::model::{Actuator, Input, Outputs, Params};
+use crate::solver::OdeSystem;
 
-use trilayer_testkit::Rng;
+use super::Rng;
 
 #[test]
 fn secant_law_inversion_round_trips_to_machine_precision() {

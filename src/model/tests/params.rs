@@ -3,8 +3,8 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations
 
-use trilayer_fmu::model::{Actuator, ClampEvents, Input, Params, N_MAX};
-use trilayer_fmu::solver::OdeSystem;
+use crate::model::{Actuator, ClampEvents, Input, Params, N_MAX};
+use crate::solver::OdeSystem;
 
 fn rejects(p: Params, name: &str) -> String {
     match Actuator::new(p) {

@@ -4,11 +4,11 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations
 
+use crate::model::{Actuator, Input, Params};
+use crate::solver::OdeSystem;
 use nalgebra::{DMatrix, DVector};
-use trilayer_fmu::model::{Actuator, Input, Params};
-use trilayer_fmu::solver::OdeSystem;
 
-use trilayer_testkit::Rng;
+use super::Rng;
 
 /// A random state: cell voltages spread over ±1.4 V (inside the fitted range, avoiding the
 /// clamp corners), large angles and rates.
@@ -23,7 +23,7 @@ fn random_state(a: &mut Actuator, rng: &mut Rng) -> Vec<f64> {
         let u = if rng.next() < 0.0 { -mag } else { mag };
         y[i] = a
             .line()
-            .charge(&trilayer_fmu::model::Laws::new(a.params()).unwrap(), u);
+            .charge(&crate::model::laws::Laws::new(a.params()).unwrap(), u);
         y[n + i] += 0.6 * rng.next();
         if !a.params().massless {
             y[2 * n + i] = 20.0 * rng.next();
@@ -222,7 +222,7 @@ fn factorize_refuses_non_finite_matrices() {
 /// with step sizes of 10 ms).
 #[test]
 fn the_default_experiment_takes_the_structured_factorization() {
-    use trilayer_fmu::solver::Rodas4;
+    use crate::solver::Rodas4;
     for n in [5, 50] {
         let mut a = Actuator::new(Params {
             n,

@@ -3,7 +3,7 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations
 
-use trilayer_fmu::model::{Actuator, Params};
+use crate::model::{Actuator, Params};
 
 fn actuator(n: usize) -> Actuator {
     Actuator::new(Params {

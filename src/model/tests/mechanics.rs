@@ -5,10 +5,10 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations
 
-use trilayer_fmu::model::{Actuator, Input, Params};
-use trilayer_fmu::solver::OdeSystem;
+use crate::model::{Actuator, Input, Params};
+use crate::solver::OdeSystem;
 
-use trilayer_testkit::Rng;
+use super::Rng;
 
 /// Lengths L_0..L_n and masses m_1..m_n (docs/model.md §1, §5).
 fn geometry(p: &Params) -> (Vec<f64>, Vec<f64>, f64) {
@@ -278,7 +278,7 @@ fn uniform_bend_gives_the_polygon_of_a_circular_arc() {
         for i in 0..n {
             y[n + i] = kappa * p.l / n as f64;
         }
-        let mut out = trilayer_fmu::model::Outputs::default();
+        let mut out = crate::model::Outputs::default();
         a.outputs(0.0, &y, &mut out);
         let r = tip(&p, &y[n..2 * n]);
         assert!((out.x_tip - r[0]).abs() < 1e-15 && (out.y_tip - r[1]).abs() < 1e-15);

@@ -5,10 +5,10 @@
 
 #![allow(clippy::needless_range_loop)] // index loops mirror the equations
 
-use trilayer_fmu::model::{Actuator, Input, Outputs, Params};
-use trilayer_fmu::solver::OdeSystem;
+use crate::model::{Actuator, Input, Outputs, Params};
+use crate::solver::OdeSystem;
 
-use trilayer_testkit::Rng;
+use super::Rng;
 
 fn random_state(a: &Actuator, rng: &mut Rng) -> Vec<f64> {
     let n = a.n();

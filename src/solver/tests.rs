@@ -1,0 +1,144 @@
+//! The method's properties that only a fixed step shows: the order of the solution and
+//! of its error estimate, L-stability, and the order of the continuous extension
+//! (`Rodas4::step_fixed` is a unit-test hook; the integration tests in tests/solver/
+//! check the adaptive integrator through its public API).
+
+use nalgebra::DMatrix;
+
+use super::{DenseSystem, OdeSystem, Rodas4, Tolerances};
+
+fn tol(rtol: f64, atol: f64, dim: usize) -> Tolerances {
+    Tolerances {
+        rtol,
+        atol: vec![atol; dim],
+    }
+}
+
+fn bits(y: &[f64]) -> Vec<u64> {
+    y.iter().map(|v| v.to_bits()).collect()
+}
+
+/// y'' = −y (y = sin t, y' = cos t from (0, 1)).
+fn oscillator() -> impl OdeSystem {
+    DenseSystem::new(
+        2,
+        |_t: f64, y: &[f64], f: &mut [f64]| {
+            f[0] = y[1];
+            f[1] = -y[0];
+        },
+        |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| {
+            j[(0, 1)] = 1.0;
+            j[(1, 0)] = -1.0;
+        },
+    )
+}
+
+/// Prothero–Robinson: y' = λ(y − sin t) + cos t, exact solution y = sin t. Non-autonomous,
+/// so it also checks the ∂f/∂t terms (γ_i) of the method.
+fn prothero_robinson(lambda: f64) -> impl OdeSystem {
+    DenseSystem::with_time_derivative(
+        1,
+        move |t: f64, y: &[f64], f: &mut [f64]| f[0] = lambda * (y[0] - t.sin()) + t.cos(),
+        move |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = lambda,
+        move |t: f64, _y: &[f64], d: &mut [f64]| d[0] = -lambda * t.cos() - t.sin(),
+    )
+}
+
+fn fixed_step_error(lambda: f64, steps: usize) -> f64 {
+    let mut sys = prothero_robinson(lambda);
+    let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
+    s.reset(0.0, &[0.0]);
+    let h = 1.0 / steps as f64;
+    for _ in 0..steps {
+        s.step_fixed(&mut sys, h).unwrap();
+    }
+    (s.y()[0] - s.t().sin()).abs()
+}
+
+#[test]
+fn global_error_is_fourth_order_at_fixed_steps() {
+    // error(h) / error(h/2) → 2⁴ = 16 for a 4th-order method.
+    let e: Vec<f64> = [10, 20, 40, 80]
+        .iter()
+        .map(|&m| fixed_step_error(-1.0, m))
+        .collect();
+    for w in e.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(
+            (3.8..4.3).contains(&order),
+            "observed order {order}, errors {e:?}"
+        );
+    }
+}
+
+#[test]
+fn error_estimate_is_the_local_error_of_the_third_order_solution() {
+    // One step from t = 0: the estimate k_6 is O(h⁴), so halving h divides it by ~16.
+    let est = |h: f64| {
+        let mut sys = prothero_robinson(-1.0);
+        let mut s = Rodas4::new(1, tol(1.0, 0.0, 1));
+        s.reset(0.5, &[0.5f64.sin()]);
+        // rtol 1, atol 0: the norm is |k_6| / max(|y|, |y_new|) — purely relative.
+        s.step_fixed(&mut sys, h).unwrap()
+    };
+    let (a, b, c) = (est(0.05), est(0.025), est(0.0125));
+    for (x, y) in [(a, b), (b, c)] {
+        let order = (x / y).log2();
+        assert!(
+            (3.6..4.4).contains(&order),
+            "estimate order {order}: {a} {b} {c}"
+        );
+    }
+}
+
+#[test]
+fn stiff_limit_is_damped_l_stability() {
+    // y' = λ y with λh = −1e8: an L-stable method's R(z) → 0 as z → −∞.
+    let mut sys = DenseSystem::new(
+        1,
+        |_t: f64, y: &[f64], f: &mut [f64]| f[0] = -1e8 * y[0],
+        |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = -1e8,
+    );
+    let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
+    s.reset(0.0, &[1.0]);
+    s.step_fixed(&mut sys, 1.0).unwrap();
+    assert!(s.y()[0].abs() < 1e-6, "R(-1e8) = {}", s.y()[0]);
+    // And the stiff Prothero–Robinson problem stays accurate at steps far above 1/|λ|.
+    let e = fixed_step_error(-1e6, 20);
+    assert!(e < 1e-9, "stiff Prothero–Robinson error {e}");
+}
+
+#[test]
+fn continuous_extension_is_exact_at_the_ends_and_third_order_inside() {
+    // One step of h from t = 0.3; the extension's error at the midpoint is O(h⁴) (order 3),
+    // so halving h divides it by ~16.
+    let mid_error = |h: f64| {
+        let mut sys = oscillator();
+        let mut s = Rodas4::new(2, tol(1e-6, 1e-6, 2));
+        let y0 = [0.3f64.sin(), 0.3f64.cos()];
+        s.reset(0.3, &y0);
+        s.step_fixed(&mut sys, h).unwrap();
+        let mut out = [0.0; 2];
+        assert!(s.dense_output(0.3, &mut out));
+        assert_eq!(bits(&out), bits(&y0), "θ = 0 is the step start");
+        assert!(s.dense_output(0.3 + h, &mut out));
+        // θ = (t − t0)/h may differ from 1 in the last bit: compare to rounding.
+        for (a, b) in out.iter().zip(s.y()) {
+            assert!((a - b).abs() <= 4.0 * f64::EPSILON, "θ = 1 is the step end");
+        }
+        let tm = 0.3 + 0.5 * h;
+        assert!(s.dense_output(tm, &mut out));
+        (out[0] - tm.sin()).abs().max((out[1] - tm.cos()).abs())
+    };
+    let e: Vec<f64> = [0.1, 0.05, 0.025, 0.0125]
+        .iter()
+        .map(|&h| mid_error(h))
+        .collect();
+    for w in e.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!((3.5..4.6).contains(&order), "local order {order}: {e:?}");
+    }
+    // Nothing to interpolate before a first step.
+    let s = Rodas4::new(2, tol(1e-6, 1e-6, 2));
+    assert!(!s.dense_output(0.0, &mut [0.0; 2]));
+}
