@@ -69,7 +69,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 ) -> fmi3Instance {
     let logger = || Logger::new(logMessage, instanceEnvironment, loggingOn);
     guarded_instantiate(
-        || logger(),
+        logger,
         "fmi3InstantiateCoSimulation",
         || {
             let fail = |logger: Logger, text: &str| {

@@ -15,7 +15,6 @@
     non_upper_case_globals,
     dead_code
 )]
-#![allow(clippy::missing_safety_doc)]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};
 

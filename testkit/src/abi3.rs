@@ -10,7 +10,6 @@
     non_upper_case_globals,
     dead_code
 )]
-#![allow(clippy::missing_safety_doc)]
 
 use std::ffi::{c_char, c_void};
 
