@@ -68,44 +68,40 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     _intermediateUpdate: Option<fmi3IntermediateUpdateCallback>,
 ) -> fmi3Instance {
     let logger = || Logger::new(logMessage, instanceEnvironment, loggingOn);
-    guarded_instantiate(
-        logger,
-        "fmi3InstantiateCoSimulation",
-        || {
-            let fail = |logger: Logger, text: &str| {
-                logger.log(
-                    fmi3Error,
-                    Category::StatusError,
-                    &format!("fmi3InstantiateCoSimulation: {text}"),
-                );
-                null_mut()
-            };
-            // SAFETY: NULL or NUL-terminated per the contract; `text` checks NULL.
-            let name = match unsafe { text(instanceName, "instanceName") } {
-                Ok(n) => n,
-                Err(e) => return fail(logger(), &e.message),
-            };
-            // SAFETY: as above.
-            let token = match unsafe { text(instantiationToken, "instantiationToken") } {
-                Ok(t) => t,
-                Err(e) => return fail(logger(), &e.message),
-            };
-            let a = Instantiation {
-                instance_name: name,
-                token,
-                event_mode_used: eventModeUsed,
-                early_return_allowed: earlyReturnAllowed,
-                n_required_intermediate: nRequiredIntermediateVariables,
-                logging_on: loggingOn,
-                env: instanceEnvironment,
-                log_message: logMessage,
-            };
-            match Instance::instantiate(&a) {
-                Ok(instance) => into_instance(instance),
-                Err((logger, message)) => fail(logger, &message),
-            }
-        },
-    )
+    guarded_instantiate(logger, "fmi3InstantiateCoSimulation", || {
+        let fail = |logger: Logger, text: &str| {
+            logger.log(
+                fmi3Error,
+                Category::StatusError,
+                &format!("fmi3InstantiateCoSimulation: {text}"),
+            );
+            null_mut()
+        };
+        // SAFETY: NULL or NUL-terminated per the contract; `text` checks NULL.
+        let name = match unsafe { text(instanceName, "instanceName") } {
+            Ok(n) => n,
+            Err(e) => return fail(logger(), &e.message),
+        };
+        // SAFETY: as above.
+        let token = match unsafe { text(instantiationToken, "instantiationToken") } {
+            Ok(t) => t,
+            Err(e) => return fail(logger(), &e.message),
+        };
+        let a = Instantiation {
+            instance_name: name,
+            token,
+            event_mode_used: eventModeUsed,
+            early_return_allowed: earlyReturnAllowed,
+            n_required_intermediate: nRequiredIntermediateVariables,
+            logging_on: loggingOn,
+            env: instanceEnvironment,
+            log_message: logMessage,
+        };
+        match Instance::instantiate(&a) {
+            Ok(instance) => into_instance(instance),
+            Err((logger, message)) => fail(logger, &message),
+        }
+    })
 }
 
 /// Frees the instance, in any state. NULL is a no-op.
