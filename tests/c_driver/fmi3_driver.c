@@ -126,11 +126,10 @@ static struct {
     DeserializeFMUState deserialize;
 } fmi;
 
-#define STOP_TIME 20.0
-#define STEP_SIZE 0.01
-#define STEPS 2000
-#define AMPLITUDE 1.1
-#define FREQUENCY 0.1
+#if !defined(STOP_TIME) || !defined(STEP_SIZE) || !defined(STEPS) || !defined(TOLERANCE) || \
+    !defined(AMPLITUDE) || !defined(FREQUENCY)
+#error "compile with the default experiment's -D definitions (build/src/platforms/driver.rs)"
+#endif
 #define MAX_OUTPUTS 256
 
 static fmi3ValueReference input_vr;
@@ -195,7 +194,7 @@ static fmi3Instance instantiate(const char *name, const char *token) {
 
 static fmi3Instance start(const char *name, const char *token) {
     fmi3Instance c = instantiate(name, token);
-    CHECK(fmi.enter_initialization(c, true, 1e-6, 0.0, true, STOP_TIME),
+    CHECK(fmi.enter_initialization(c, true, TOLERANCE, 0.0, true, STOP_TIME),
           "fmi3EnterInitializationMode");
     CHECK(fmi.exit_initialization(c), "fmi3ExitInitializationMode");
     return c;

@@ -11,15 +11,10 @@ import pathlib
 import numpy as np
 from fmpy.fmi2 import FMU2Slave
 from trilayer_sweep import fmi_log
+from trilayer_sweep.default_experiment import AMPLITUDE, FREQUENCY, INTERVAL, STOP  # noqa: F401
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU = pathlib.Path(os.environ.get("TRILAYER_FMU", ROOT / "target" / "fmu" / "TrilayerActuator.fmu"))
-
-# The default experiment (modelDescription's DefaultExperiment and build/src/experiment.rs).
-AMPLITUDE = 1.1
-FREQUENCY = 0.1
-STOP = 20.0
-INTERVAL = 0.01
 
 
 # ---- the recording logger: the process's one FMI logger (trilayer_sweep.fmi_log), with every
@@ -62,6 +57,15 @@ def square_wave(t, amplitude=AMPLITUDE, frequency=FREQUENCY):
     """+A in the first half period, -A in the second; at a switch point the value after it."""
     phase = np.floor(t / (0.5 / frequency) + 1e-9)
     return np.where(phase % 2 == 0, amplitude, -amplitude)
+
+
+def square_wave_table(stop=STOP, amplitude=AMPLITUDE, frequency=FREQUENCY):
+    """FMPy input table of the square wave: each switch given twice (value before, then after)."""
+    half = 0.5 / frequency
+    switches = np.arange(half, stop - 1e-9, half)
+    t = np.concatenate([[0.0], np.repeat(switches, 2), [stop]])
+    u = amplitude * (-1.0) ** np.floor(np.arange(len(t)) / 2)
+    return signals(t, u)
 
 
 def triangle_wave(t, amplitude=AMPLITUDE, frequency=FREQUENCY):
