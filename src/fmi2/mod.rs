@@ -12,7 +12,7 @@
 //!   the core's one format (src/simulation/state_codec.rs) under this layer's magic and GUID;
 //! - [`capabilities`] (safe): the calls the declared capability flags switch off, refused;
 //! - [`logger`]: the importer's logger, called with "%s"; [`categories`] (safe): the log
-//!   categories, also used by the packager for `<LogCategories>` ([`LOG_CATEGORIES`]).
+//!   categories, also used by the packager for `<LogCategories>` ([`categories::LOG_CATEGORIES`], re-exported by `crate::interface`).
 //!
 //! # Behaviour where the standard leaves room (chosen here)
 //! - **Status after fmi2Error.** Every fmi2Error this FMU returns means "the call was

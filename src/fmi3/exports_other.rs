@@ -138,7 +138,7 @@ pub unsafe extern "C" fn fmi3SetClock(
     }
 }
 
-/// Not provided: the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared).
+/// Not provided: the dependencies are in the modelDescription's `<ModelStructure>` only (providesPerElementDependencies is not declared).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -156,7 +156,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
     }
 }
 
-/// Not provided: the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared).
+/// Not provided: the dependencies are in the modelDescription's `<ModelStructure>` only (providesPerElementDependencies is not declared).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -448,7 +448,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -462,7 +462,7 @@ pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> 
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -481,7 +481,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -495,7 +495,7 @@ pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64)
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -513,7 +513,7 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -531,7 +531,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -549,7 +549,7 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -567,7 +567,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStates(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -585,7 +585,7 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -602,7 +602,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
