@@ -10,7 +10,6 @@
 
 use std::ptr::null_mut;
 
-use crate::fmi2::boundary::text;
 use crate::fmi2::categories::Category;
 
 use super::boundary::guarded;
@@ -21,21 +20,15 @@ use super::types::fmi3Status::{self, *};
 use super::types::*;
 
 /// Log why an instantiate function other than Co-Simulation returns NULL.
-///
-/// # Safety
-/// `instanceName` is NULL or NUL-terminated.
-unsafe fn refuse_instantiate(
+fn refuse_instantiate(
     function: &str,
     why: &str,
-    instanceName: fmi3String,
     loggingOn: bool,
     env: fmi3InstanceEnvironment,
     logMessage: Option<fmi3LogMessageCallback>,
 ) -> fmi3Instance {
-    // SAFETY: forwarded contract; `text` checks NULL.
-    let name = unsafe { text(instanceName, "instanceName") }.unwrap_or("");
     let _ = std::panic::catch_unwind(|| {
-        Logger::new(logMessage, env, name, loggingOn).log(
+        Logger::new(logMessage, env, loggingOn).log(
             fmi3Error,
             Category::StatusError,
             &format!("{function}: {why}"),
@@ -50,7 +43,7 @@ unsafe fn refuse_instantiate(
 /// Strings are NULL or NUL-terminated; a non-NULL `logMessage` is callable.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-    instanceName: fmi3String,
+    _instanceName: fmi3String,
     _instantiationToken: fmi3String,
     _resourcePath: fmi3String,
     _visible: fmi3Boolean,
@@ -58,17 +51,13 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
     instanceEnvironment: fmi3InstanceEnvironment,
     logMessage: Option<fmi3LogMessageCallback>,
 ) -> fmi3Instance {
-    // SAFETY: forwarded contract.
-    unsafe {
-        refuse_instantiate(
-            "fmi3InstantiateModelExchange",
-            "Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)",
-            instanceName,
-            loggingOn,
-            instanceEnvironment,
-            logMessage,
-        )
-    }
+    refuse_instantiate(
+        "fmi3InstantiateModelExchange",
+        "Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)",
+        loggingOn,
+        instanceEnvironment,
+        logMessage,
+    )
 }
 
 /// Scheduled Execution is not supported: logs why and returns NULL.
@@ -77,7 +66,7 @@ pub unsafe extern "C" fn fmi3InstantiateModelExchange(
 /// Strings are NULL or NUL-terminated; a non-NULL `logMessage` is callable.
 #[no_mangle]
 pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-    instanceName: fmi3String,
+    _instanceName: fmi3String,
     _instantiationToken: fmi3String,
     _resourcePath: fmi3String,
     _visible: fmi3Boolean,
@@ -88,17 +77,13 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     _lockPreemption: Option<fmi3LockPreemptionCallback>,
     _unlockPreemption: Option<fmi3UnlockPreemptionCallback>,
 ) -> fmi3Instance {
-    // SAFETY: forwarded contract.
-    unsafe {
-        refuse_instantiate(
-            "fmi3InstantiateScheduledExecution",
-            "Scheduled Execution is not supported: this FMU is Co-Simulation only",
-            instanceName,
-            loggingOn,
-            instanceEnvironment,
-            logMessage,
-        )
-    }
+    refuse_instantiate(
+        "fmi3InstantiateScheduledExecution",
+        "Scheduled Execution is not supported: this FMU is Co-Simulation only",
+        loggingOn,
+        instanceEnvironment,
+        logMessage,
+    )
 }
 
 /// Not provided: this FMU has no Event Mode (eventModeUsed is refused at instantiation).
@@ -153,7 +138,7 @@ pub unsafe extern "C" fn fmi3SetClock(
     }
 }
 
-/// Not provided: the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared).
+/// Not provided: the dependencies are in the modelDescription's `<ModelStructure>` only (providesPerElementDependencies is not declared).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -171,7 +156,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
     }
 }
 
-/// Not provided: the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared).
+/// Not provided: the dependencies are in the modelDescription's `<ModelStructure>` only (providesPerElementDependencies is not declared).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -463,7 +448,7 @@ pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -477,7 +462,7 @@ pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> 
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -496,7 +481,7 @@ pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -510,7 +495,7 @@ pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64)
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -528,7 +513,7 @@ pub unsafe extern "C" fn fmi3SetContinuousStates(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -546,7 +531,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -564,7 +549,7 @@ pub unsafe extern "C" fn fmi3GetEventIndicators(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -582,7 +567,7 @@ pub unsafe extern "C" fn fmi3GetContinuousStates(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -600,7 +585,7 @@ pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.
@@ -617,7 +602,7 @@ pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
     }
 }
 
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element).
+/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
 ///
 /// # Safety
 /// Common contract; no other argument is read.

@@ -38,7 +38,8 @@ mod state_codec;
 
 pub use error::SimError;
 pub use numerics::{step_budget, BUDGET_BASE, BUDGET_PER_SECOND, DEFAULT_MAX_STEPS};
-pub use state_codec::{fnv1a64, StateFormat, FORMAT_VERSION, RUST_API_MAGIC};
+pub(crate) use state_codec::StateFormat;
+pub use state_codec::{FORMAT_VERSION, RUST_API_MAGIC};
 
 use crate::model::{Constants, InputVar, Outputs, Params};
 use crate::solver::{Rodas4, Stats};
@@ -49,7 +50,9 @@ use numerics::Numerics;
 pub struct Experiment {
     /// Relative tolerance of the integrator; `None`: the `rtol` parameter.
     pub tolerance: Option<f64>,
+    /// Start time, s.
     pub start_time: f64,
+    /// Stop time, s, if the importer defined one (steps past it are refused).
     pub stop_time: Option<f64>,
 }
 
@@ -126,6 +129,7 @@ impl Simulation {
 
     // ---- configuration -------------------------------------------------------------
 
+    /// The parameters (validated by [`Simulation::prepare`]).
     pub fn params(&self) -> &Params {
         &self.params
     }
@@ -138,6 +142,7 @@ impl Simulation {
         &mut self.params
     }
 
+    /// Tolerance, start and stop time.
     pub fn experiment(&self) -> &Experiment {
         &self.experiment
     }
@@ -239,12 +244,14 @@ impl Simulation {
         Ok(())
     }
 
+    /// Whether the numerics exist ([`Simulation::prepare`] succeeded).
     pub fn is_initialized(&self) -> bool {
         self.initialized
     }
 
     // ---- inputs --------------------------------------------------------------------
 
+    /// The current value of an input.
     pub fn input(&self, which: InputVar) -> f64 {
         self.inputs[which.index()]
     }
@@ -259,6 +266,7 @@ impl Simulation {
         }
     }
 
+    /// The slope of an input over the next step (0 unless set).
     pub fn input_derivative(&self, which: InputVar) -> f64 {
         self.slopes[which.index()]
     }
