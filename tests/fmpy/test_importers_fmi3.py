@@ -3,6 +3,7 @@
 co-simulation engine, loading FMI 2.0 and 3.0) runs both and gets the same numbers from
 each, bit for bit."""
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -51,3 +52,83 @@ def test_ecospy_runs_both_fmus_to_the_same_bits(fmu_path):
     assert r2 == r3
     # the tip bends with the drive: plausible, not a frozen output
     assert 1.0 < r3[-1][1] < 10.0
+
+
+# fmi-sim (crates.io, the rust-fmi project's simulator CLI), installed by scripts/fmi-sim.sh
+# into target/tools/fmi-sim; $TRILAYER_FMI_SIM names another binary.
+FMI_SIM = Path(
+    os.environ.get("TRILAYER_FMI_SIM", Path(__file__).resolve().parents[2] / "target/tools/fmi-sim/bin/fmi-sim")
+)
+OUTPUTS = ("i", "theta_tip")
+
+
+def fmi_sim(fmu, tmp_path, tag, input_csv=None):
+    """fmi-sim's Co-Simulation run of the default experiment (0 … 20 s, outputs every 0.01 s):
+    its output CSV as a dict name -> numpy array, and what it printed."""
+    import numpy as np
+
+    if not FMI_SIM.is_file():
+        pytest.skip(f"{FMI_SIM} is not installed: bash scripts/fmi-sim.sh")
+    out = tmp_path / f"{tag}.csv"
+    cmd = [str(FMI_SIM), "--model", str(fmu), "-o", str(out)]
+    if input_csv is not None:
+        cmd += ["-i", str(input_csv)]
+    r = subprocess.run([*cmd, "co-simulation"], capture_output=True, text=True, timeout=300)
+    printed = r.stdout + r.stderr
+    assert r.returncode == 0, printed
+    data = np.genfromtxt(out, delimiter=",", names=True, deletechars="")
+    return {n: data[n] for n in data.dtype.names}, printed
+
+
+def square_input(tmp_path):
+    """U sampled on the output grid as a CSV for fmi-sim and the same array for FMPy: both
+    interpolate linearly between rows, and at the grid times they read the row itself."""
+    import numpy as np
+
+    t = np.arange(2001) * 0.01
+    u = np.array([square(x) for x in t])
+    path = tmp_path / "u.csv"
+    path.write_text("time,U\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(t, u)))
+    return path, np.rec.fromarrays([t, u], names=["time", "U"])
+
+
+def compare(sim, ref):
+    """The largest absolute difference of each output between fmi-sim and FMPy, after
+    checking both give the same time grid."""
+    import numpy as np
+
+    assert len(sim["time"]) == len(ref["time"]) == 2001
+    np.testing.assert_allclose(sim["time"], ref["time"], rtol=0, atol=1e-12)
+    return {n: float(np.max(np.abs(sim[n] - ref[n]))) for n in OUTPUTS}
+
+
+@pytest.mark.parametrize("driven", [False, True], ids=["default", "U-square"])
+def test_fmi_sim_runs_the_fmi3_fmu_as_fmpy_does(tmp_path, driven):
+    """fmi-sim runs the FMI 3.0 FMU's default experiment (U at its start value, or U a ±1.1 V
+    square wave from an input CSV) with no FMI error and the numbers FMPy's simulate_fmu gets
+    from the same FMU with the same communication steps, to 1e-12 relative."""
+    import numpy as np
+    from fmpy import simulate_fmu
+
+    input_csv, u = square_input(tmp_path) if driven else (None, None)
+    sim, printed = fmi_sim(FMU3, tmp_path, "fmi3", input_csv)
+    assert "rror" not in printed and "panic" not in printed, printed
+    ref = simulate_fmu(str(FMU3), fmi_type="CoSimulation", input=u, output=list(OUTPUTS))
+    diffs = compare(sim, ref)
+    for n in OUTPUTS:
+        scale = float(np.max(np.abs(ref[n])))
+        assert scale > 0, n
+        assert diffs[n] <= 1e-12 * scale, (n, diffs[n], scale)
+    if driven:
+        # the drive reverses the tip: not a frozen or ignored input
+        assert np.max(ref["theta_tip"]) > 1.0 and np.min(ref["theta_tip"]) < -1.0
+
+
+def test_fmi_sim_runs_both_fmus_to_the_same_bits(fmu_path, tmp_path):
+    """fmi-sim through its FMI 2.0 and its FMI 3.0 import, driven by the same input CSV: the
+    two FMUs (one library) give the same output CSV values, bit for bit."""
+    input_csv, _ = square_input(tmp_path)
+    s2, _ = fmi_sim(fmu_path, tmp_path, "fmi2", input_csv)
+    s3, _ = fmi_sim(FMU3, tmp_path, "fmi3", input_csv)
+    for n in ("time", *OUTPUTS):
+        assert list(s2[n]) == list(s3[n]), n
