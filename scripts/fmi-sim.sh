@@ -24,7 +24,8 @@ if ! dpkg-query -W -f='${Status}' libclang-dev 2>/dev/null | grep -q 'install ok
     || { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q libclang-dev; }
 fi
 
-if [ -x "$BIN" ] && "$BIN" --version | grep -qx "fmi-sim $VERSION"; then
+# fmi-sim 0.7.0 prints its version as "Error: fmi-sim 0.7.0" on stderr and exits 1
+if [ -x "$BIN" ] && grep -q "fmi-sim $VERSION\$" <<<"$("$BIN" --version 2>&1 || true)"; then
   echo "==> fmi-sim $VERSION is installed ($BIN)"
 else
   echo "==> cargo install --locked fmi-sim --version $VERSION --root $ROOT"
