@@ -5,30 +5,32 @@
 //!
 //! 1. `cargo fmt --all -- --check`
 //! 2. `cargo clippy --workspace --all-targets -- -D warnings`
-//! 3. `cargo test --profile opt --workspace`: optimized (the physics tests integrate stiff
+//! 3. `cargo doc --no-deps -p trilayer-fmu` with `RUSTDOCFLAGS=-D warnings` (every public
+//!    item documented)
+//! 4. `cargo test --profile opt --workspace`: optimized (the physics tests integrate stiff
 //!    systems) without fat LTO (Cargo.toml's `opt` profile, the one `cargo fmu` itself runs
 //!    in, so nothing is rebuilt between the tool, the tests and `package`)
-//! 4. `scripts/valgrind.sh 20`: memcheck of 20 instantiate … free cycles through the C ABI
-//!    (reuses the test binary of step 3)
-//! 5. `codegen --check`
-//! 6. the Python venv: requirements/package.txt, examples.txt and test.txt, and the editable
+//! 5. `scripts/valgrind.sh 20`: memcheck of 20 instantiate … free cycles through the C ABI
+//!    (reuses the test binary of step 4)
+//! 6. `codegen --check`
+//! 7. the Python venv: requirements/package.txt, examples.txt and test.txt, and the editable
 //!    `examples/` package (downloads once; nothing while the stamps match)
-//! 7. `ruff check` and `ruff format --check` of the Python code
-//! 8. the cross toolchains of every platform (scripts/install-cross.sh when missing, as
+//! 8. `ruff check` and `ruff format --check` of the Python code
+//! 9. the cross toolchains of every platform (scripts/install-cross.sh when missing, as
 //!    root; otherwise the platform is skipped with one line, never with CI=true)
-//! 9. `package`: the FMI 2.0 FMU (linux64, win64, darwin64) and the FMI 3.0 FMU (those and
-//!    aarch64-linux, darwin as two slices) from the same libraries, each validated by FMPy
-//! 10. the C drivers (tests/c_driver, FMI 2.0 and FMI 3.0) on linux64, win64 under Wine and
+//! 10. `package`: the FMI 2.0 FMU (linux64, win64, darwin64) and the FMI 3.0 FMU (those and
+//!     aarch64-linux, darwin as two slices) from the same libraries, each validated by FMPy
+//! 11. the C drivers (tests/c_driver, FMI 2.0 and FMI 3.0) on linux64, win64 under Wine and
 //!     aarch64-linux under qemu-user, outputs compared bit for bit across platforms and
 //!     across the two FMI versions
-//! 11. `cargo test` built for Windows, run under Wine
-//! 12. documentation/index.html rendered in headless Chromium (tests/browser/)
-//! 13. pytest tests/fmpy: FMPy (both FMUs), fmutool -check and ecospy (both FMUs), the
+//! 12. `cargo test` built for Windows, run under Wine
+//! 13. documentation/index.html rendered in headless Chromium (tests/browser/)
+//! 14. pytest tests/fmpy: FMPy (both FMUs), fmutool -check and ecospy (both FMUs), the
 //!     compliance-checker loop, libcosimpy, the independent
 //!     reference model, the README's Python blocks, the paper examples in `--quick` mode and a
 //!     four-run sweep on a two-worker Dask LocalCluster
 //!
-//! A new step is one `steps.push(Step::run(...))` (or `Step::skip(...)`) in [`test`].
+//! A new step is one `steps.push(Step::run(...))` (or `Step::skip(...)`) in [`test()`].
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
