@@ -22,41 +22,25 @@ use super::logger::Logger;
 use super::state_machine::{check, Call, MachineState};
 use super::types::fmi2Status::{self, *};
 use super::types::{fmi2CallbackFunctions, fmi2Component, fmi2FMUstate};
+use crate::fmi2::handle::Tagged;
 
 const INSTANCE_MAGIC: u64 = 0x5452_494c_4159_4552; // "TRILAYER"
 const STATE_MAGIC: u64 = 0x5452_494c_5354_4154; // "TRILSTAT"
 
-#[repr(C)]
-pub struct InstanceHandle {
-    magic: u64,
-    instance: Instance,
-}
+type InstanceHandle = Tagged<Instance, INSTANCE_MAGIC>;
 
-#[repr(C)]
-pub struct StateHandle {
-    magic: u64,
-    pub state: Saved,
-}
+/// An FMU state handed to the importer.
+pub type StateHandle = Tagged<Saved, STATE_MAGIC>;
 
 pub fn into_component(instance: Instance) -> fmi2Component {
-    Box::into_raw(Box::new(InstanceHandle {
-        magic: INSTANCE_MAGIC,
-        instance,
-    })) as fmi2Component
+    InstanceHandle::into_raw(instance)
 }
 
 /// # Safety
-/// `c` is NULL or a pointer returned by [`into_component`] (or a dangling/foreign pointer
-/// to readable memory, which the magic number then refuses).
+/// As [`Tagged::get`] for an instance of this layer.
 unsafe fn handle<'a>(c: fmi2Component) -> Option<&'a mut InstanceHandle> {
-    let h = c as *mut InstanceHandle;
-    if h.is_null() || !h.is_aligned() {
-        return None;
-    }
-    // SAFETY: non-null and aligned; the caller promises it points to readable memory of an
-    // InstanceHandle of ours, which the magic number confirms before anything else is used.
-    let h = unsafe { &mut *h };
-    (h.magic == INSTANCE_MAGIC).then_some(h)
+    // SAFETY: forwarded contract of this function.
+    unsafe { InstanceHandle::get(c) }
 }
 
 /// `fmi2FreeInstance`: frees in every state; NULL and foreign pointers are ignored.
@@ -66,19 +50,7 @@ unsafe fn handle<'a>(c: fmi2Component) -> Option<&'a mut InstanceHandle> {
 /// memory is refused by the magic number); `c` is not used again by the importer.
 pub unsafe fn free_component(c: fmi2Component) {
     // SAFETY: forwarded contract of this function.
-    if unsafe { handle(c) }.is_none() {
-        return;
-    }
-    let h = c as *mut InstanceHandle;
-    // SAFETY: `h` came from Box::into_raw in into_component (magic checked); clearing the
-    // magic first makes a second free of the same pointer a no-op if the memory was not
-    // reused meanwhile.
-    unsafe {
-        (*h).magic = 0;
-        let boxed = Box::from_raw(h);
-        // Dropping user data cannot panic in practice; if it did, leak rather than abort.
-        let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
-    }
+    unsafe { InstanceHandle::free(c) };
 }
 
 pub fn panic_text(payload: &(dyn Any + Send)) -> String {
@@ -115,7 +87,7 @@ pub unsafe fn guarded(
         // No instance, so no logger to tell: the status is all the importer gets.
         return fmi2Error;
     };
-    let instance = &mut h.instance;
+    let instance = &mut h.value;
     if let Err(text) = check(call, instance.machine) {
         instance.logger.log(fmi2Error, Category::StatusError, &text);
         return fmi2Error;
@@ -137,7 +109,7 @@ pub unsafe fn guarded_unchecked(
     let Some(h) = (unsafe { handle(c) }) else {
         return fmi2Error;
     };
-    let instance = &mut h.instance;
+    let instance = &mut h.value;
     if instance.machine == MachineState::Fatal {
         if let Err(text) = check(call, MachineState::Fatal) {
             instance.logger.log(fmi2Error, Category::StatusError, &text);
@@ -280,35 +252,23 @@ pub unsafe fn text<'a>(ptr: *const c_char, arg: &str) -> Result<&'a str, Failure
 // ---- FMU states ---------------------------------------------------------------------------
 
 pub fn into_fmu_state(state: Saved) -> fmi2FMUstate {
-    Box::into_raw(Box::new(StateHandle {
-        magic: STATE_MAGIC,
-        state,
-    })) as fmi2FMUstate
+    StateHandle::into_raw(state)
 }
 
 /// The FMU state behind `s`.
 ///
 /// # Safety
-/// `s` is NULL or a pointer from [`into_fmu_state`] not yet freed (or a foreign pointer to
-/// readable memory, which the magic number refuses).
+/// As [`Tagged::get`] for a state of this layer.
 pub unsafe fn fmu_state<'a>(s: fmi2FMUstate, arg: &str) -> Result<&'a mut StateHandle, Failure> {
-    let h = s as *mut StateHandle;
-    if h.is_null() {
+    if s.is_null() {
         return Err(Failure::error(format!("argument {arg} is NULL")));
     }
-    if !h.is_aligned() {
-        return Err(Failure::error(format!(
-            "argument {arg} is not an FMU state of this FMU"
-        )));
-    }
-    // SAFETY: non-null, aligned, readable per the caller; the magic confirms it is ours.
-    let h = unsafe { &mut *h };
-    if h.magic != STATE_MAGIC {
-        return Err(Failure::error(format!(
+    // SAFETY: forwarded contract of this function.
+    unsafe { StateHandle::get(s) }.ok_or_else(|| {
+        Failure::error(format!(
             "argument {arg} is not an FMU state of this FMU (or was freed)"
-        )));
-    }
-    Ok(h)
+        ))
+    })
 }
 
 /// `fmi2FreeFMUstate` of `*s`: NULL is a no-op; `*s` is set to NULL.
@@ -319,11 +279,10 @@ pub unsafe fn free_fmu_state(s: &mut fmi2FMUstate) -> Result<(), Failure> {
     if s.is_null() {
         return Ok(());
     }
-    // SAFETY: forwarded contract.
-    let h = unsafe { fmu_state(*s, "*FMUstate") }?;
-    h.magic = 0;
-    // SAFETY: the magic proved `*s` came from Box::into_raw in into_fmu_state.
-    drop(unsafe { Box::from_raw(*s as *mut StateHandle) });
+    // SAFETY: forwarded contract; `fmu_state` refuses what is not ours before `free`.
+    unsafe { fmu_state(*s, "*FMUstate") }?;
+    // SAFETY: as above; checked just now.
+    unsafe { StateHandle::free(*s) };
     *s = std::ptr::null_mut();
     Ok(())
 }

@@ -34,7 +34,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
             if out.is_null() {
                 *out = into_fmu_state(i.fmu_state());
             } else {
-                fmu_state(*out, "*FMUstate")?.state = i.fmu_state();
+                fmu_state(*out, "*FMUstate")?.value = i.fmu_state();
             }
             Ok(fmi2OK)
         })
@@ -52,7 +52,7 @@ pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstat
         guarded(c, Call::SetFMUstate, |i| {
             capabilities::fmu_state()?;
             let h = fmu_state(FMUstate, "FMUstate")?;
-            i.set_fmu_state(&h.state)
+            i.set_fmu_state(&h.value)
         })
     }
 }
@@ -90,7 +90,7 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             capabilities::serialization()?;
             let h = fmu_state(FMUstate, "FMUstate")?;
             let out = out_ref(size, "size")?;
-            *out = serialize(&h.state).len();
+            *out = serialize(&h.value).len();
             Ok(fmi2OK)
         })
     }
@@ -113,7 +113,7 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
         guarded(c, Call::SerializeFMUstate, |_| {
             capabilities::serialization()?;
             let h = fmu_state(FMUstate, "FMUstate")?;
-            let bytes = serialize(&h.state);
+            let bytes = serialize(&h.value);
             if size < bytes.len() {
                 return Err(Failure::error(format!(
                     "size {size} is smaller than the serialized state ({} bytes, see fmi2SerializedFMUstateSize)",
@@ -152,7 +152,7 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             if out.is_null() {
                 *out = into_fmu_state(state);
             } else {
-                fmu_state(*out, "*FMUstate")?.state = state;
+                fmu_state(*out, "*FMUstate")?.value = state;
             }
             Ok(fmi2OK)
         })

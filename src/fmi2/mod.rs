@@ -54,6 +54,7 @@ pub mod dispatch;
 pub mod exports;
 pub mod exports_state;
 pub mod fmu_state;
+pub mod handle;
 pub mod instance;
 pub mod logger;
 pub mod state_machine;

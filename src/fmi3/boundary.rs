@@ -24,21 +24,15 @@ use super::logger::Logger;
 use super::state_machine::{check, Call, MachineState};
 use super::types::fmi3Status::{self, *};
 use super::types::{fmi3FMUState, fmi3Instance};
+use crate::fmi2::handle::Tagged;
 
 const INSTANCE_MAGIC: u64 = 0x5452_494c_4659_4d33; // "TRILFYM3"
 const STATE_MAGIC: u64 = 0x5452_494c_5354_4133; // "TRILSTA3"
 
-#[repr(C)]
-pub struct InstanceHandle {
-    magic: u64,
-    instance: Instance,
-}
+type InstanceHandle = Tagged<Instance, INSTANCE_MAGIC>;
 
-#[repr(C)]
-pub struct StateHandle {
-    magic: u64,
-    pub state: Saved,
-}
+/// An FMU state handed to the importer.
+pub type StateHandle = Tagged<Saved, STATE_MAGIC>;
 
 /// The FMI 3.0 status of a shared-code status (the same numbers; fmi2Pending, which
 /// nothing here produces, becomes fmi3Error).
@@ -53,24 +47,14 @@ pub fn status3(s: fmi2Status) -> fmi3Status {
 }
 
 pub fn into_instance(instance: Instance) -> fmi3Instance {
-    Box::into_raw(Box::new(InstanceHandle {
-        magic: INSTANCE_MAGIC,
-        instance,
-    })) as fmi3Instance
+    InstanceHandle::into_raw(instance)
 }
 
 /// # Safety
-/// `c` is NULL or a pointer returned by [`into_instance`] (or a foreign pointer to
-/// readable memory, which the magic number then refuses).
+/// As [`Tagged::get`] for an instance of this layer.
 unsafe fn handle<'a>(c: fmi3Instance) -> Option<&'a mut InstanceHandle> {
-    let h = c as *mut InstanceHandle;
-    if h.is_null() || !h.is_aligned() {
-        return None;
-    }
-    // SAFETY: non-null and aligned; the caller promises readable memory of an
-    // InstanceHandle of ours, which the magic number confirms before anything is used.
-    let h = unsafe { &mut *h };
-    (h.magic == INSTANCE_MAGIC).then_some(h)
+    // SAFETY: forwarded contract of this function.
+    unsafe { InstanceHandle::get(c) }
 }
 
 /// `fmi3FreeInstance`: frees in every state; NULL and foreign pointers are ignored.
@@ -79,17 +63,7 @@ unsafe fn handle<'a>(c: fmi3Instance) -> Option<&'a mut InstanceHandle> {
 /// As [`handle`]; `c` is not used again by the importer.
 pub unsafe fn free_instance(c: fmi3Instance) {
     // SAFETY: forwarded contract of this function.
-    if unsafe { handle(c) }.is_none() {
-        return;
-    }
-    let h = c as *mut InstanceHandle;
-    // SAFETY: `h` came from Box::into_raw in into_instance (magic checked); clearing the
-    // magic first makes a second free of the same pointer a no-op if not reused meanwhile.
-    unsafe {
-        (*h).magic = 0;
-        let boxed = Box::from_raw(h);
-        let _ = catch_unwind(AssertUnwindSafe(move || drop(boxed)));
-    }
+    unsafe { InstanceHandle::free(c) };
 }
 
 /// Run `f` on the instance behind `c`, after the state-machine check, inside the panic
@@ -107,7 +81,7 @@ pub unsafe fn guarded(
     let Some(h) = (unsafe { handle(c) }) else {
         return fmi3Error;
     };
-    let instance = &mut h.instance;
+    let instance = &mut h.value;
     if let Err(text) = check(call, instance.machine) {
         instance.logger.log(fmi3Error, Category::StatusError, &text);
         enter_terminated(instance);
@@ -176,35 +150,23 @@ pub fn guarded_instantiate(
 // ---- FMU states ---------------------------------------------------------------------------
 
 pub fn into_fmu_state(state: Saved) -> fmi3FMUState {
-    Box::into_raw(Box::new(StateHandle {
-        magic: STATE_MAGIC,
-        state,
-    })) as fmi3FMUState
+    StateHandle::into_raw(state)
 }
 
 /// The FMU state behind `s`.
 ///
 /// # Safety
-/// `s` is NULL or a pointer from [`into_fmu_state`] not yet freed (or a foreign pointer to
-/// readable memory, which the magic number refuses).
+/// As [`Tagged::get`] for a state of this layer.
 pub unsafe fn fmu_state<'a>(s: fmi3FMUState, arg: &str) -> Result<&'a mut StateHandle, Failure> {
-    let h = s as *mut StateHandle;
-    if h.is_null() {
+    if s.is_null() {
         return Err(Failure::error(format!("argument {arg} is NULL")));
     }
-    if !h.is_aligned() {
-        return Err(Failure::error(format!(
-            "argument {arg} is not an FMU state of this FMU"
-        )));
-    }
-    // SAFETY: non-null, aligned, readable per the caller; the magic confirms it is ours.
-    let h = unsafe { &mut *h };
-    if h.magic != STATE_MAGIC {
-        return Err(Failure::error(format!(
+    // SAFETY: forwarded contract of this function.
+    unsafe { StateHandle::get(s) }.ok_or_else(|| {
+        Failure::error(format!(
             "argument {arg} is not an FMU state of this FMI 3.0 FMU (or was freed)"
-        )));
-    }
-    Ok(h)
+        ))
+    })
 }
 
 /// `fmi3FreeFMUState` of `*s`: NULL is a no-op; `*s` is set to NULL.
@@ -215,11 +177,10 @@ pub unsafe fn free_fmu_state(s: &mut fmi3FMUState) -> Result<(), Failure> {
     if s.is_null() {
         return Ok(());
     }
-    // SAFETY: forwarded contract.
-    let h = unsafe { fmu_state(*s, "*FMUState") }?;
-    h.magic = 0;
-    // SAFETY: the magic proved `*s` came from Box::into_raw in into_fmu_state.
-    drop(unsafe { Box::from_raw(*s as *mut StateHandle) });
+    // SAFETY: forwarded contract; `fmu_state` refuses what is not ours before `free`.
+    unsafe { fmu_state(*s, "*FMUState") }?;
+    // SAFETY: as above; checked just now.
+    unsafe { StateHandle::free(*s) };
     *s = std::ptr::null_mut();
     Ok(())
 }

@@ -434,7 +434,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
             if out.is_null() {
                 *out = into_fmu_state(i.snapshot());
             } else {
-                fmu_state(*out, "*FMUState")?.state = i.snapshot();
+                fmu_state(*out, "*FMUState")?.value = i.snapshot();
             }
             Ok(fmi2OK)
         })
@@ -455,7 +455,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
     unsafe {
         guarded(instance, Call::SetFMUState, |i| {
             let h = fmu_state(FMUState, "FMUState")?;
-            i.restore(&h.state)
+            i.restore(&h.value)
         })
     }
 }
@@ -491,7 +491,7 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
         guarded(instance, Call::SerializedFMUStateSize, |_| {
             let h = fmu_state(FMUState, "FMUState")?;
             let out = out_ref(size, "size")?;
-            *out = serialize(&h.state).len();
+            *out = serialize(&h.value).len();
             Ok(fmi2OK)
         })
     }
@@ -513,7 +513,7 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
     unsafe {
         guarded(instance, Call::SerializeFMUState, |_| {
             let h = fmu_state(FMUState, "FMUState")?;
-            let bytes = serialize(&h.state);
+            let bytes = serialize(&h.value);
             if size < bytes.len() {
                 return Err(Failure::error(format!(
                     "size {size} is smaller than the serialized state ({} bytes, see fmi3SerializedFMUStateSize)",
@@ -551,7 +551,7 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
             if out.is_null() {
                 *out = into_fmu_state(state);
             } else {
-                fmu_state(*out, "*FMUState")?.state = state;
+                fmu_state(*out, "*FMUState")?.value = state;
             }
             Ok(fmi2OK)
         })
