@@ -275,17 +275,15 @@ impl Line {
         let q = &q[..n];
         for i in 0..n {
             let (u, du, d2u) = self.cell_voltage(laws, q[i]);
-            self.u[i] = u;
-            self.du_dq[i] = du;
-            self.d2u_dq2[i] = d2u;
             let lv = laws.at_cell(u);
-            self.lv[i] = lv;
             // R_rail,i = d_i/(h_P b)·(1/σ_top + 1/σ_bot), both electrodes in series.
             let rho = 1.0 / lv.sigma_top + 1.0 / lv.sigma_bot;
             let g = self.rail_geom[i] / rho;
-            self.g_rail[i] = g;
             let drho = -lv.dsigma_top / (lv.sigma_top * lv.sigma_top)
                 - lv.dsigma_bot / (lv.sigma_bot * lv.sigma_bot);
+            (self.u[i], self.du_dq[i], self.d2u_dq2[i]) = (u, du, d2u);
+            self.lv[i] = lv;
+            self.g_rail[i] = g;
             self.dg_rail[i] = -g * drho / rho;
         }
         // KCL at node i: −G_i v_{i−1} + (G_i + g_s + G_{i+1}) v_i − G_{i+1} v_{i+1} = g_s u_i.

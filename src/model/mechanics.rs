@@ -23,6 +23,8 @@ pub struct Chain {
     pub l0: f64,
     /// Constant inertia coefficients a_jk (row-major n×n).
     pub a: Vec<f64>,
+    /// The diagonal a_jj of `a`, contiguous for the O(n) passes.
+    a_diag: Vec<f64>,
     /// Their generators: a_jk = L_j w_k for j < k, w_k = L_k (Σ_{i>k} m_i + ½ m_k).
     pub w: Vec<f64>,
     // --- configuration of the last `configure` ---
@@ -67,11 +69,13 @@ impl Chain {
             .map(|k| len[k] * (mass[k + 1..].iter().sum::<f64>() + 0.5 * mass[k]))
             .collect();
         let z = vec![0.0; n];
+        let a_diag = (0..n).map(|j| a[j * n + j]).collect();
         Chain {
             n,
             len,
             l0: seg / 2.0,
             a,
+            a_diag,
             w,
             phi: z.clone(),
             sin: z.clone(),
@@ -88,17 +92,28 @@ impl Chain {
 
     /// Sets φ = Sθ (and φ̇ = Sθ̇ if given, else 0) and their sines and cosines.
     pub fn configure(&mut self, theta: &[f64], omega: Option<&[f64]>) {
-        let (mut p, mut pd) = (0.0, 0.0);
-        for j in 0..self.n {
+        let n = self.n;
+        // Exact-length slices: the loops run without bounds checks.
+        let (theta, phi, phid) = (&theta[..n], &mut self.phi[..n], &mut self.phid[..n]);
+        let (sin, cos) = (&mut self.sin[..n], &mut self.cos[..n]);
+        let mut p = 0.0;
+        for j in 0..n {
             p += theta[j];
-            if let Some(w) = omega {
-                pd += w[j];
-            }
-            self.phi[j] = p;
-            self.phid[j] = pd;
+            phi[j] = p;
             let (s, c) = super::trig::sin_cos(p);
-            self.sin[j] = s;
-            self.cos[j] = c;
+            sin[j] = s;
+            cos[j] = c;
+        }
+        match omega {
+            Some(w) => {
+                let w = &w[..n];
+                let mut pd = 0.0;
+                for j in 0..n {
+                    pd += w[j];
+                    phid[j] = pd;
+                }
+            }
+            None => phid.fill(0.0),
         }
     }
 
@@ -148,7 +163,7 @@ impl Chain {
         for k in 0..n {
             let v = self.phid[k];
             let (c, s) = (self.cos[k], self.sin[k]);
-            t += self.a[k * n + k] * v * v + 2.0 * self.w[k] * v * (c * px + s * py);
+            t += self.a_diag[k] * v * v + 2.0 * self.w[k] * v * (c * px + s * py);
             px += self.len[k] * v * c;
             py += self.len[k] * v * s;
         }
@@ -160,20 +175,22 @@ impl Chain {
     /// Σ_k a_jk x_k = w_j Σ_{k<j} L_k x_k + L_j Σ_{k>j} w_k x_k (the k = j term is 0).
     pub fn coriolis(&mut self) {
         let n = self.n;
+        let (len, w, phid) = (&self.len[..n], &self.w[..n], &self.phid[..n]);
+        let (sin, cos, cvec) = (&self.sin[..n], &self.cos[..n], &mut self.cvec[..n]);
         let (mut sx, mut sy) = (0.0, 0.0);
         for j in (0..n).rev() {
             // Suffix sums over k > j, first.
-            self.cvec[j] = self.len[j] * (self.sin[j] * sx - self.cos[j] * sy);
-            let v2 = self.phid[j] * self.phid[j];
-            sx += self.w[j] * v2 * self.cos[j];
-            sy += self.w[j] * v2 * self.sin[j];
+            cvec[j] = len[j] * (sin[j] * sx - cos[j] * sy);
+            let v2 = phid[j] * phid[j];
+            sx += w[j] * v2 * cos[j];
+            sy += w[j] * v2 * sin[j];
         }
         let (mut px, mut py) = (0.0, 0.0);
         for j in 0..n {
-            self.cvec[j] += self.w[j] * (self.sin[j] * px - self.cos[j] * py);
-            let v2 = self.phid[j] * self.phid[j];
-            px += self.len[j] * v2 * self.cos[j];
-            py += self.len[j] * v2 * self.sin[j];
+            cvec[j] += w[j] * (sin[j] * px - cos[j] * py);
+            let v2 = phid[j] * phid[j];
+            px += len[j] * v2 * cos[j];
+            py += len[j] * v2 * sin[j];
         }
     }
 
@@ -184,18 +201,21 @@ impl Chain {
     /// `false` if a pivot is not positive (A not numerically positive definite).
     pub fn factor_mass(&mut self) -> bool {
         let n = self.n;
+        let (len, w, a_diag) = (&self.len[..n], &self.w[..n], &self.a_diag[..n]);
+        let (sin, cos) = (&self.sin[..n], &self.cos[..n]);
+        let (ldl_d, ldl_g) = (&mut self.ldl_d[..n], &mut self.ldl_g[..n]);
         let (mut s00, mut s01, mut s11) = (0.0, 0.0, 0.0);
         for k in 0..n {
-            let (c, s) = (self.cos[k], self.sin[k]);
-            let (ux, uy) = (self.w[k] * c, self.w[k] * s);
+            let (c, s) = (cos[k], sin[k]);
+            let (ux, uy) = (w[k] * c, w[k] * s);
             let (su0, su1) = (s00 * ux + s01 * uy, s01 * ux + s11 * uy);
-            let d = self.a[k * n + k] - (ux * su0 + uy * su1);
+            let d = a_diag[k] - (ux * su0 + uy * su1);
             if !(d > 0.0) || !d.is_finite() {
                 return false;
             }
-            let g = [(self.len[k] * c - su0) / d, (self.len[k] * s - su1) / d];
-            self.ldl_d[k] = d;
-            self.ldl_g[k] = g;
+            let g = [(len[k] * c - su0) / d, (len[k] * s - su1) / d];
+            ldl_d[k] = d;
+            ldl_g[k] = g;
             s00 += d * g[0] * g[0];
             s01 += d * g[0] * g[1];
             s11 += d * g[1] * g[1];
@@ -206,24 +226,26 @@ impl Chain {
     /// `r ← A⁻¹ r` with the factors of `factor_mass`, O(n).
     fn mass_solve(&self, r: &mut [f64]) {
         let n = self.n;
+        let (w, sin, cos, r) = (&self.w[..n], &self.sin[..n], &self.cos[..n], &mut r[..n]);
+        let (ldl_d, ldl_g) = (&self.ldl_d[..n], &self.ldl_g[..n]);
         // L z = r: z_k = r_k − U_k · Σ_{i<k} g_i z_i.
         let (mut hx, mut hy) = (0.0, 0.0);
         for k in 0..n {
-            let (ux, uy) = (self.w[k] * self.cos[k], self.w[k] * self.sin[k]);
+            let (ux, uy) = (w[k] * cos[k], w[k] * sin[k]);
             let z = r[k] - (ux * hx + uy * hy);
-            let g = self.ldl_g[k];
+            let g = ldl_g[k];
             hx += g[0] * z;
             hy += g[1] * z;
-            r[k] = z / self.ldl_d[k];
+            r[k] = z / ldl_d[k];
         }
         // Lᵀ x = y: x_k = y_k − g_k · Σ_{j>k} U_j x_j.
         let (mut tx, mut ty) = (0.0, 0.0);
         for k in (0..n).rev() {
-            let g = self.ldl_g[k];
+            let g = ldl_g[k];
             let x = r[k] - (g[0] * tx + g[1] * ty);
             r[k] = x;
-            tx += self.w[k] * self.cos[k] * x;
-            ty += self.w[k] * self.sin[k] * x;
+            tx += w[k] * cos[k] * x;
+            ty += w[k] * sin[k] * x;
         }
     }
 
@@ -236,9 +258,16 @@ impl Chain {
 
     /// Tip force in θ: `out ← J_tipᵀ F`, `out[j] = Σ_{k≥j} L_k (−F_x sin φ_k + F_y cos φ_k)`.
     pub fn tip_force_theta(&self, f: [f64; 2], out: &mut [f64]) {
+        let n = self.n;
+        let (len, sin, cos, out) = (
+            &self.len[..n],
+            &self.sin[..n],
+            &self.cos[..n],
+            &mut out[..n],
+        );
         let mut acc = 0.0;
-        for j in (0..self.n).rev() {
-            acc += self.len[j] * (-f[0] * self.sin[j] + f[1] * self.cos[j]);
+        for j in (0..n).rev() {
+            acc += len[j] * (-f[0] * sin[j] + f[1] * cos[j]);
             out[j] = acc;
         }
     }
@@ -270,18 +299,22 @@ impl Chain {
     /// keeps φ̈ in `psi`.
     pub fn acceleration(&mut self, tau: &[f64], f: [f64; 2], thdd: &mut [f64]) {
         let n = self.n;
-        for j in 0..n {
-            let next = if j + 1 < n { tau[j + 1] } else { 0.0 };
-            self.work[j] = tau[j] - next + self.len[j] * (-f[0] * self.sin[j] + f[1] * self.cos[j])
-                - self.cvec[j];
-        }
         let mut work = std::mem::take(&mut self.work);
+        {
+            let (len, sin, cos) = (&self.len[..n], &self.sin[..n], &self.cos[..n]);
+            let (tau, cvec, work) = (&tau[..n], &self.cvec[..n], &mut work[..n]);
+            for j in 0..n {
+                let next = if j + 1 < n { tau[j + 1] } else { 0.0 };
+                work[j] = tau[j] - next + len[j] * (-f[0] * sin[j] + f[1] * cos[j]) - cvec[j];
+            }
+        }
         self.mass_solve(&mut work);
         self.work = work;
         self.psi.copy_from_slice(&self.work);
-        thdd[0] = self.work[0];
+        let (work, thdd) = (&self.work[..n], &mut thdd[..n]);
+        thdd[0] = work[0];
         for j in 1..n {
-            thdd[j] = self.work[j] - self.work[j - 1];
+            thdd[j] = work[j] - work[j - 1];
         }
     }
 

@@ -10,6 +10,8 @@ const P2: f64 = 6.077_100_506_303_966e-11;
 const P3: f64 = 2.022_266_248_795_950_6e-21;
 /// Above this |x| (and for NaN/∞) libm's exact reduction is used.
 const REDUCE_MAX: f64 = 1e5;
+/// 1.5·2⁵²: adding and subtracting it rounds a double below 2⁵¹ in magnitude to an integer.
+const ROUND_SHIFT: f64 = 6_755_399_441_055_744.0;
 
 /// (sin x, cos x) to within 2 ulp (the tests compare with libm).
 #[inline]
@@ -17,7 +19,10 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if !(x.abs() < REDUCE_MAX) {
         return x.sin_cos();
     }
-    let k = (x * std::f64::consts::FRAC_2_PI).round();
+    // Round to nearest by the 1.5·2⁵² shift (exact for |x·2/π| < 2⁵¹; ties go to even
+    // where `f64::round` goes away from zero, and either k is a valid reduction there):
+    // `round` is a libm call on x86-64 without SSE4.1, 1.3 % of a default run.
+    let k = (x * std::f64::consts::FRAC_2_PI + ROUND_SHIFT) - ROUND_SHIFT;
     // r ∈ [−π/4, π/4] (up to rounding).
     let r = ((x - k * P1) - k * P2) - k * P3;
     let z = r * r;
