@@ -111,18 +111,21 @@ impl Simulation {
     pub fn new(params: Params, rtol: f64, start_time: f64) -> Result<Self, SimError> {
         let mut sim = Simulation::with_start_values();
         sim.params = params;
-        // Parameters first: their error names the parameter.
-        sim.prepare()?;
-        if !(rtol > 0.0 && rtol.is_finite()) {
-            return Err(SimError::Argument(format!(
+        let experiment = if rtol > 0.0 && rtol.is_finite() {
+            sim.set_experiment(Experiment {
+                tolerance: Some(rtol),
+                start_time,
+                stop_time: None,
+            })
+        } else {
+            Err(SimError::Argument(format!(
                 "tolerance {rtol} must be positive and finite"
-            )));
-        }
-        sim.set_experiment(Experiment {
-            tolerance: Some(rtol),
-            start_time,
-            stop_time: None,
-        })?;
+            )))
+        };
+        // Parameters first: their error names the parameter. The numerics are built once,
+        // for the experiment (building them is a tenth of a short run at n = 5).
+        sim.prepare()?;
+        experiment?;
         sim.initialize()?;
         Ok(sim)
     }
