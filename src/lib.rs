@@ -34,3 +34,12 @@ pub mod variables;
 
 mod fmi2;
 mod fmi3;
+
+/// The C types of the FMI 2.0 and 3.0 headers (`fmi2TypesPlatform.h`,
+/// `fmi2FunctionTypes.h`, `fmi3PlatformTypes.h`, `fmi3FunctionTypes.h`) exactly as this
+/// FMU's exports use them, for Rust code that calls the C ABI (the tests, a Rust
+/// importer). The transcription lives with the FMI layers; this re-exports it.
+pub mod abi {
+    pub use crate::fmi2::types as fmi2;
+    pub use crate::fmi3::types as fmi3;
+}

@@ -13,7 +13,8 @@
     non_camel_case_types,
     non_snake_case,
     non_upper_case_globals,
-    dead_code
+    dead_code,
+    missing_docs
 )]
 
 use std::ffi::{c_char, c_int, c_uint, c_void};

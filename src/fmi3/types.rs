@@ -14,7 +14,8 @@
     non_camel_case_types,
     non_snake_case,
     non_upper_case_globals,
-    dead_code
+    dead_code,
+    missing_docs
 )]
 
 use std::ffi::{c_char, c_void};
