@@ -86,590 +86,179 @@ pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
     )
 }
 
-/// Not provided: this FMU has no Event Mode (eventModeUsed is refused at instantiation).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterEventMode(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::EnterEventMode, |i| {
-            i.not_provided("this FMU has no Event Mode (eventModeUsed is refused at instantiation)")
-        })
-    }
+/// Exports that do not apply to this FMU. Each one, for an instance in a state where the
+/// function may be called, logs "not provided: <why>" and returns fmi3Error (so the instance
+/// is Terminated); no argument but the instance is read. The call's `Call` variant has the
+/// function's name without the `fmi3` prefix.
+macro_rules! not_provided {
+    ($($why:literal: $($name:ident($($arg:ident: $ty:ty),* $(,)?) => $call:ident;)+)+) => {$($(
+        #[doc = concat!("Not provided: ", $why, ".")]
+        ///
+        /// # Safety
+        /// Common contract; no other argument is read.
+        #[no_mangle]
+        pub unsafe extern "C" fn $name(instance: fmi3Instance $(, $arg: $ty)*) -> fmi3Status {
+            // SAFETY: common contract; no other argument is read.
+            unsafe { guarded(instance, Call::$call, |i| i.not_provided($why)) }
+        }
+    )+)+};
 }
 
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetClock(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _values: *mut fmi3Clock,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetClock, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetClock(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _values: *const fmi3Clock,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::SetClock, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: the dependencies are in the modelDescription's `<ModelStructure>` only (providesPerElementDependencies is not declared).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-    instance: fmi3Instance,
-    _valueReference: fmi3ValueReference,
-    _nDependencies: *mut usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetNumberOfVariableDependencies, |i| {
-            i.not_provided("the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared)")
-        })
-    }
-}
-
-/// Not provided: the dependencies are in the modelDescription's `<ModelStructure>` only (providesPerElementDependencies is not declared).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetVariableDependencies(
-    instance: fmi3Instance,
-    _dependent: fmi3ValueReference,
-    _elementIndicesOfDependent: *mut usize,
-    _independents: *mut fmi3ValueReference,
-    _elementIndicesOfIndependents: *mut usize,
-    _dependencyKinds: *mut fmi3DependencyKind,
-    _nDependencies: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetVariableDependencies, |i| {
-            i.not_provided("the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared)")
-        })
-    }
-}
-
-/// Not provided: this FMU declares no providesDirectionalDerivative.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-    instance: fmi3Instance,
-    _unknowns: *const fmi3ValueReference,
-    _nUnknowns: usize,
-    _knowns: *const fmi3ValueReference,
-    _nKnowns: usize,
-    _seed: *const fmi3Float64,
-    _nSeed: usize,
-    _sensitivity: *mut fmi3Float64,
-    _nSensitivity: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetDirectionalDerivative, |i| {
-            i.not_provided("this FMU declares no providesDirectionalDerivative")
-        })
-    }
-}
-
-/// Not provided: this FMU declares no providesAdjointDerivatives.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetAdjointDerivative(
-    instance: fmi3Instance,
-    _unknowns: *const fmi3ValueReference,
-    _nUnknowns: usize,
-    _knowns: *const fmi3ValueReference,
-    _nKnowns: usize,
-    _seed: *const fmi3Float64,
-    _nSeed: usize,
-    _sensitivity: *mut fmi3Float64,
-    _nSensitivity: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetAdjointDerivative, |i| {
-            i.not_provided("this FMU declares no providesAdjointDerivatives")
-        })
-    }
-}
-
-/// Not provided: this FMU has no structural parameters, so no Configuration Mode.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::EnterConfigurationMode, |i| {
-            i.not_provided("this FMU has no structural parameters, so no Configuration Mode")
-        })
-    }
-}
-
-/// Not provided: this FMU has no structural parameters, so no Configuration Mode.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::ExitConfigurationMode, |i| {
-            i.not_provided("this FMU has no structural parameters, so no Configuration Mode")
-        })
-    }
-}
-
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetIntervalDecimal(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _intervals: *mut fmi3Float64,
-    _qualifiers: *mut fmi3IntervalQualifier,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetIntervalDecimal, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetIntervalFraction(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _counters: *mut fmi3UInt64,
-    _resolutions: *mut fmi3UInt64,
-    _qualifiers: *mut fmi3IntervalQualifier,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetIntervalFraction, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetShiftDecimal(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _shifts: *mut fmi3Float64,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetShiftDecimal, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetShiftFraction(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _counters: *mut fmi3UInt64,
-    _resolutions: *mut fmi3UInt64,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetShiftFraction, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetIntervalDecimal(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _intervals: *const fmi3Float64,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::SetIntervalDecimal, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetIntervalFraction(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _counters: *const fmi3UInt64,
-    _resolutions: *const fmi3UInt64,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::SetIntervalFraction, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetShiftDecimal(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _shifts: *const fmi3Float64,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::SetShiftDecimal, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: this FMU has no clocks.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetShiftFraction(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _counters: *const fmi3UInt64,
-    _resolutions: *const fmi3UInt64,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::SetShiftFraction, |i| {
-            i.not_provided("this FMU has no clocks")
-        })
-    }
-}
-
-/// Not provided: this FMU has no discrete states and no Event Mode.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EvaluateDiscreteStates(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::EvaluateDiscreteStates, |i| {
-            i.not_provided("this FMU has no discrete states and no Event Mode")
-        })
-    }
-}
-
-/// Not provided: this FMU has no discrete states and no Event Mode.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3UpdateDiscreteStates(
-    instance: fmi3Instance,
-    _discreteStatesNeedUpdate: *mut fmi3Boolean,
-    _terminateSimulation: *mut fmi3Boolean,
-    _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-    _valuesOfContinuousStatesChanged: *mut fmi3Boolean,
-    _nextEventTimeDefined: *mut fmi3Boolean,
-    _nextEventTime: *mut fmi3Float64,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::UpdateDiscreteStates, |i| {
-            i.not_provided("this FMU has no discrete states and no Event Mode")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::EnterContinuousTimeMode, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
-    instance: fmi3Instance,
-    _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
-    _enterEventMode: *mut fmi3Boolean,
-    _terminateSimulation: *mut fmi3Boolean,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::CompletedIntegratorStep, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetTime(instance: fmi3Instance, _time: fmi3Float64) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::SetTime, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3SetContinuousStates(
-    instance: fmi3Instance,
-    _continuousStates: *const fmi3Float64,
-    _nContinuousStates: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::SetContinuousStates, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
-    instance: fmi3Instance,
-    _derivatives: *mut fmi3Float64,
-    _nContinuousStates: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetContinuousStateDerivatives, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetEventIndicators(
-    instance: fmi3Instance,
-    _eventIndicators: *mut fmi3Float64,
-    _nEventIndicators: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetEventIndicators, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetContinuousStates(
-    instance: fmi3Instance,
-    _continuousStates: *mut fmi3Float64,
-    _nContinuousStates: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetContinuousStates, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
-    instance: fmi3Instance,
-    _nominals: *mut fmi3Float64,
-    _nContinuousStates: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetNominalsOfContinuousStates, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
-    instance: fmi3Instance,
-    _nEventIndicators: *mut usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetNumberOfEventIndicators, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: Model Exchange is not supported: this FMU is Co-Simulation only (no `<ModelExchange>` element).
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
-    instance: fmi3Instance,
-    _nContinuousStates: *mut usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetNumberOfContinuousStates, |i| {
-            i.not_provided("Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)")
-        })
-    }
-}
-
-/// Not provided: this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3EnterStepMode(instance: fmi3Instance) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::EnterStepMode, |i| {
-            i.not_provided("this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already")
-        })
-    }
-}
-
-/// Not provided: the modelDescription declares maxOutputDerivativeOrder = 0.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetOutputDerivatives(
-    instance: fmi3Instance,
-    _valueReferences: *const fmi3ValueReference,
-    _nValueReferences: usize,
-    _orders: *const fmi3Int32,
-    _values: *mut fmi3Float64,
-    _nValues: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetOutputDerivatives, |i| {
-            i.not_provided("the modelDescription declares maxOutputDerivativeOrder = 0")
-        })
-    }
-}
-
-/// Not provided: Scheduled Execution is not supported: this FMU is Co-Simulation only.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3ActivateModelPartition(
-    instance: fmi3Instance,
-    _clockReference: fmi3ValueReference,
-    _activationTime: fmi3Float64,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::ActivateModelPartition, |i| {
-            i.not_provided("Scheduled Execution is not supported: this FMU is Co-Simulation only")
-        })
-    }
+not_provided! {
+    "this FMU has no Event Mode (eventModeUsed is refused at instantiation)":
+        fmi3EnterEventMode() => EnterEventMode;
+    "this FMU has no clocks":
+        fmi3GetClock(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _values: *mut fmi3Clock,
+        ) => GetClock;
+        fmi3SetClock(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _values: *const fmi3Clock,
+        ) => SetClock;
+        fmi3GetIntervalDecimal(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _intervals: *mut fmi3Float64,
+            _qualifiers: *mut fmi3IntervalQualifier,
+        ) => GetIntervalDecimal;
+        fmi3GetIntervalFraction(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _counters: *mut fmi3UInt64,
+            _resolutions: *mut fmi3UInt64,
+            _qualifiers: *mut fmi3IntervalQualifier,
+        ) => GetIntervalFraction;
+        fmi3GetShiftDecimal(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _shifts: *mut fmi3Float64,
+        ) => GetShiftDecimal;
+        fmi3GetShiftFraction(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _counters: *mut fmi3UInt64,
+            _resolutions: *mut fmi3UInt64,
+        ) => GetShiftFraction;
+        fmi3SetIntervalDecimal(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _intervals: *const fmi3Float64,
+        ) => SetIntervalDecimal;
+        fmi3SetIntervalFraction(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _counters: *const fmi3UInt64,
+            _resolutions: *const fmi3UInt64,
+        ) => SetIntervalFraction;
+        fmi3SetShiftDecimal(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _shifts: *const fmi3Float64,
+        ) => SetShiftDecimal;
+        fmi3SetShiftFraction(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _counters: *const fmi3UInt64,
+            _resolutions: *const fmi3UInt64,
+        ) => SetShiftFraction;
+    "the dependencies are in the modelDescription's <ModelStructure> only (providesPerElementDependencies is not declared)":
+        fmi3GetNumberOfVariableDependencies(
+            _valueReference: fmi3ValueReference,
+            _nDependencies: *mut usize,
+        ) => GetNumberOfVariableDependencies;
+        fmi3GetVariableDependencies(
+            _dependent: fmi3ValueReference,
+            _elementIndicesOfDependent: *mut usize,
+            _independents: *mut fmi3ValueReference,
+            _elementIndicesOfIndependents: *mut usize,
+            _dependencyKinds: *mut fmi3DependencyKind,
+            _nDependencies: usize,
+        ) => GetVariableDependencies;
+    "this FMU declares no providesDirectionalDerivative":
+        fmi3GetDirectionalDerivative(
+            _unknowns: *const fmi3ValueReference,
+            _nUnknowns: usize,
+            _knowns: *const fmi3ValueReference,
+            _nKnowns: usize,
+            _seed: *const fmi3Float64,
+            _nSeed: usize,
+            _sensitivity: *mut fmi3Float64,
+            _nSensitivity: usize,
+        ) => GetDirectionalDerivative;
+    "this FMU declares no providesAdjointDerivatives":
+        fmi3GetAdjointDerivative(
+            _unknowns: *const fmi3ValueReference,
+            _nUnknowns: usize,
+            _knowns: *const fmi3ValueReference,
+            _nKnowns: usize,
+            _seed: *const fmi3Float64,
+            _nSeed: usize,
+            _sensitivity: *mut fmi3Float64,
+            _nSensitivity: usize,
+        ) => GetAdjointDerivative;
+    "this FMU has no structural parameters, so no Configuration Mode":
+        fmi3EnterConfigurationMode() => EnterConfigurationMode;
+        fmi3ExitConfigurationMode() => ExitConfigurationMode;
+    "this FMU has no discrete states and no Event Mode":
+        fmi3EvaluateDiscreteStates() => EvaluateDiscreteStates;
+        fmi3UpdateDiscreteStates(
+            _discreteStatesNeedUpdate: *mut fmi3Boolean,
+            _terminateSimulation: *mut fmi3Boolean,
+            _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
+            _valuesOfContinuousStatesChanged: *mut fmi3Boolean,
+            _nextEventTimeDefined: *mut fmi3Boolean,
+            _nextEventTime: *mut fmi3Float64,
+        ) => UpdateDiscreteStates;
+    "Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)":
+        fmi3EnterContinuousTimeMode() => EnterContinuousTimeMode;
+        fmi3CompletedIntegratorStep(
+            _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
+            _enterEventMode: *mut fmi3Boolean,
+            _terminateSimulation: *mut fmi3Boolean,
+        ) => CompletedIntegratorStep;
+        fmi3SetTime(_time: fmi3Float64) => SetTime;
+        fmi3SetContinuousStates(
+            _continuousStates: *const fmi3Float64,
+            _nContinuousStates: usize,
+        ) => SetContinuousStates;
+        fmi3GetContinuousStateDerivatives(
+            _derivatives: *mut fmi3Float64,
+            _nContinuousStates: usize,
+        ) => GetContinuousStateDerivatives;
+        fmi3GetEventIndicators(
+            _eventIndicators: *mut fmi3Float64,
+            _nEventIndicators: usize,
+        ) => GetEventIndicators;
+        fmi3GetContinuousStates(
+            _continuousStates: *mut fmi3Float64,
+            _nContinuousStates: usize,
+        ) => GetContinuousStates;
+        fmi3GetNominalsOfContinuousStates(
+            _nominals: *mut fmi3Float64,
+            _nContinuousStates: usize,
+        ) => GetNominalsOfContinuousStates;
+        fmi3GetNumberOfEventIndicators(_nEventIndicators: *mut usize) => GetNumberOfEventIndicators;
+        fmi3GetNumberOfContinuousStates(
+            _nContinuousStates: *mut usize,
+        ) => GetNumberOfContinuousStates;
+    "this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already":
+        fmi3EnterStepMode() => EnterStepMode;
+    "the modelDescription declares maxOutputDerivativeOrder = 0":
+        fmi3GetOutputDerivatives(
+            _valueReferences: *const fmi3ValueReference,
+            _nValueReferences: usize,
+            _orders: *const fmi3Int32,
+            _values: *mut fmi3Float64,
+            _nValues: usize,
+        ) => GetOutputDerivatives;
+    "Scheduled Execution is not supported: this FMU is Co-Simulation only":
+        fmi3ActivateModelPartition(
+            _clockReference: fmi3ValueReference,
+            _activationTime: fmi3Float64,
+        ) => ActivateModelPartition;
 }
 
 // ---- every export against its type of fmi3FunctionTypes.h ------------------------------------
