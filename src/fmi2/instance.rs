@@ -169,21 +169,9 @@ impl Instance {
         match result {
             Ok(()) => {
                 if self.logger.is_enabled(Category::Solver) {
-                    let after = self.core.stats();
-                    self.log(
-                        fmi2OK,
-                        Category::Solver,
-                        &format!(
-                            "t = {t} -> {}: {} steps, {} rejected, {} rhs, {} Jacobians, {} LU, {} solves",
-                            self.core.time(),
-                            after.steps - stats_before.steps,
-                            after.rejected - stats_before.rejected,
-                            after.rhs_evals - stats_before.rhs_evals,
-                            after.jac_evals - stats_before.jac_evals,
-                            after.lu_decomps - stats_before.lu_decomps,
-                            after.solves - stats_before.solves,
-                        ),
-                    );
+                    let work = self.core.stats().since(stats_before);
+                    let line = format!("t = {t} -> {}: {work}", self.core.time());
+                    self.log(fmi2OK, Category::Solver, &line);
                 }
                 Ok(self.log_warnings(&warnings))
             }

@@ -76,6 +76,31 @@ pub struct Stats {
     pub solves: u64,
 }
 
+impl Stats {
+    /// The work done since `earlier` (a snapshot of the same counters).
+    pub fn since(&self, earlier: Stats) -> Stats {
+        Stats {
+            steps: self.steps - earlier.steps,
+            rejected: self.rejected - earlier.rejected,
+            rhs_evals: self.rhs_evals - earlier.rhs_evals,
+            jac_evals: self.jac_evals - earlier.jac_evals,
+            lu_decomps: self.lu_decomps - earlier.lu_decomps,
+            solves: self.solves - earlier.solves,
+        }
+    }
+}
+
+/// One line for the solver log: "N steps, N rejected, N rhs, N Jacobians, N LU, N solves".
+impl std::fmt::Display for Stats {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{} steps, {} rejected, {} rhs, {} Jacobians, {} LU, {} solves",
+            self.steps, self.rejected, self.rhs_evals, self.jac_evals, self.lu_decomps, self.solves
+        )
+    }
+}
+
 /// Why an integration stopped. The integrator keeps the last accepted state.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SolverError {

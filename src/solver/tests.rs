@@ -5,7 +5,7 @@
 
 use nalgebra::DMatrix;
 
-use super::{DenseSystem, OdeSystem, Rodas4, Tolerances};
+use super::{DenseSystem, OdeSystem, Rodas4, Stats, Tolerances};
 
 fn tol(rtol: f64, atol: f64, dim: usize) -> Tolerances {
     Tolerances {
@@ -141,4 +141,30 @@ fn continuous_extension_is_exact_at_the_ends_and_third_order_inside() {
     // Nothing to interpolate before a first step.
     let s = Rodas4::new(2, tol(1e-6, 1e-6, 2));
     assert!(!s.dense_output(0.0, &mut [0.0; 2]));
+}
+
+#[test]
+fn stats_since_subtracts_every_counter_and_prints_them_all() {
+    let earlier = Stats {
+        steps: 1,
+        rejected: 2,
+        rhs_evals: 3,
+        jac_evals: 4,
+        lu_decomps: 5,
+        solves: 6,
+    };
+    let later = Stats {
+        steps: 11,
+        rejected: 22,
+        rhs_evals: 33,
+        jac_evals: 44,
+        lu_decomps: 55,
+        solves: 66,
+    };
+    let work = later.since(earlier);
+    assert_eq!(
+        work.to_string(),
+        "10 steps, 20 rejected, 30 rhs, 40 Jacobians, 50 LU, 60 solves"
+    );
+    assert_eq!(later.since(later), Stats::default());
 }
