@@ -39,9 +39,9 @@ pub struct Line {
     pub u: Vec<f64>,
     pub du_dq: Vec<f64>,
     pub d2u_dq2: Vec<f64>,
-    /// The laws at u_i (σ and E_P; see `Laws::at_cell`).
+    /// The laws at u_i (σ, E_P and E_P'; see `Laws::at_cell`).
     pub lv: Vec<LawValues>,
-    /// Rail conductances G_i = 1/R_rail,i and dG_i/du_i.
+    /// Rail conductances G_i = 1/R_rail,i, and dG_i/du_i (by `prepare_jacobian`).
     pub g_rail: Vec<f64>,
     pub dg_rail: Vec<f64>,
     /// Node voltages v_1..v_n.
@@ -278,13 +278,9 @@ impl Line {
             let lv = laws.at_cell(u);
             // R_rail,i = d_i/(h_P b)·(1/σ_top + 1/σ_bot), both electrodes in series.
             let rho = 1.0 / lv.sigma_top + 1.0 / lv.sigma_bot;
-            let g = self.rail_geom[i] / rho;
-            let drho = -lv.dsigma_top / (lv.sigma_top * lv.sigma_top)
-                - lv.dsigma_bot / (lv.sigma_bot * lv.sigma_bot);
             (self.u[i], self.du_dq[i], self.d2u_dq2[i]) = (u, du, d2u);
             self.lv[i] = lv;
-            self.g_rail[i] = g;
-            self.dg_rail[i] = -g * drho / rho;
+            self.g_rail[i] = self.rail_geom[i] / rho;
         }
         // KCL at node i: −G_i v_{i−1} + (G_i + g_s + G_{i+1}) v_i − G_{i+1} v_{i+1} = g_s u_i.
         let gs = self.g_s;
@@ -348,10 +344,16 @@ impl Line {
 
     /// The structure behind `jacobian_qq`: with the node matrix A (tridiagonal), R the
     /// upper bidiagonal matrix of the right-hand sides (R_mm = g_s + di_m, R_{m−1,m} = −di_m)
-    /// and D = diag(du_m/dQ_m), J_QQ = g_s (A⁻¹R − I) D. Fills `di` at the last `eval`.
-    pub fn prepare_jacobian(&mut self) {
+    /// and D = diag(du_m/dQ_m), J_QQ = g_s (A⁻¹R − I) D. Fills `dg_rail` and `di` at the
+    /// last `eval` (the σ slopes enter only here, once per Jacobian).
+    pub fn prepare_jacobian(&mut self, laws: &Laws) {
         let mut prev = self.u_in;
         for m in 0..self.n {
+            let lv = &self.lv[m];
+            let (dst, dsb, _) = laws.cell_jacobian(self.u[m]);
+            let rho = 1.0 / lv.sigma_top + 1.0 / lv.sigma_bot;
+            let drho = -dst / (lv.sigma_top * lv.sigma_top) - dsb / (lv.sigma_bot * lv.sigma_bot);
+            self.dg_rail[m] = -self.g_rail[m] * drho / rho;
             self.di[m] = self.dg_rail[m] * (prev - self.v[m]);
             prev = self.v[m];
         }
@@ -539,7 +541,7 @@ mod tests {
                 .collect();
             for u_in in [1.1, -0.4] {
                 line.eval(&laws, &q, u_in);
-                line.prepare_jacobian();
+                line.prepare_jacobian(&laws);
                 let mut jqq = vec![0.0; n * n];
                 line.jacobian_qq(&mut jqq);
                 let w: Vec<f64> = (0..n).map(|i| 0.3 + i as f64).collect();

@@ -91,6 +91,34 @@ impl ClampedPoly {
         (e(&self.coeffs), d)
     }
 
+    /// Value at `a`, clamped (the same bits as `eval(a).0` and `eval1(a).0`).
+    #[inline]
+    pub fn value(&self, a: f64) -> f64 {
+        let ac = a.clamp(self.lo, self.hi);
+        estrin(&self.coeffs, ac, ac * ac, (ac * ac) * (ac * ac))
+    }
+
+    /// First derivative at `a` (0 beyond the range; the same bits as `eval1(a).1`).
+    #[inline]
+    pub fn slope(&self, a: f64) -> f64 {
+        let ac = a.clamp(self.lo, self.hi);
+        if ac == a {
+            estrin(&self.d1, ac, ac * ac, (ac * ac) * (ac * ac))
+        } else {
+            0.0
+        }
+    }
+
+    /// Second derivative at `a` (0 beyond the range; the same bits as `eval(a).2`).
+    #[inline]
+    pub fn curvature(&self, a: f64) -> f64 {
+        if a < self.lo || a > self.hi {
+            0.0
+        } else {
+            estrin(&self.d2, a, a * a, (a * a) * (a * a))
+        }
+    }
+
     /// Σ|c_k|·|a|^k: the scale of the rounding error of `raw(a).0` (Horner's bound is
     /// 2·deg·ε times this).
     #[inline]
@@ -287,24 +315,31 @@ impl Laws {
         }
     }
 
-    /// The laws the line and the coupling need at a cell voltage `u`: σ_top, σ_bot with
-    /// first derivatives, E_P with two. The C_V fields are left 0 — the secant-law
-    /// inversion has already evaluated C_V, and no caller of this needs it again.
+    /// The laws the right-hand side needs at a cell voltage `u`: σ_top, σ_bot, E_P and
+    /// dE_P/du. The other fields are left 0: the secant-law inversion has already evaluated
+    /// C_V, and dσ/du and d²E_P/du² enter the Jacobian only ([`Laws::cell_jacobian`]),
+    /// which needs them once per step instead of at every stage.
     #[inline]
     pub fn at_cell(&self, u: f64) -> LawValues {
-        let (st, dst) = self.sigma_top.eval1(u);
-        let (sb, dsb) = self.sigma_bot.eval1(-u);
-        let (ep, dep, d2ep) = self.e_p.eval(u);
+        let (ep, dep) = self.e_p.eval1(u);
         LawValues {
-            sigma_top: st,
-            dsigma_top: dst,
-            sigma_bot: sb,
-            dsigma_bot: -dsb,
+            sigma_top: self.sigma_top.value(u),
+            sigma_bot: self.sigma_bot.value(-u),
             e_p: ep,
             de_p: dep,
-            d2e_p: d2ep,
             ..LawValues::default()
         }
+    }
+
+    /// The rest of [`Laws::at`] beyond [`Laws::at_cell`] at a cell voltage `u`, for the
+    /// Jacobian: (dσ_top/du, dσ_bot/du, d²E_P/du²), the same bits as `at(u)`'s.
+    #[inline]
+    pub fn cell_jacobian(&self, u: f64) -> (f64, f64, f64) {
+        (
+            self.sigma_top.slope(u),
+            -self.sigma_bot.slope(-u),
+            self.e_p.curvature(u),
+        )
     }
 
     /// Which laws are driven beyond their characterized range at `u` (a window below
@@ -355,11 +390,12 @@ mod tests {
         let laws = Laws::new(&Params::default()).unwrap();
         for &u in &[-2.0, -1.5, -0.7, 0.0, 0.2, 1.1, 1.5, 1.8] {
             let (a, b) = (laws.at(u), laws.at_cell(u));
+            let (dst, dsb, d2ep) = laws.cell_jacobian(u);
             assert_eq!(
                 (a.sigma_top, a.dsigma_top, a.sigma_bot, a.dsigma_bot),
-                (b.sigma_top, b.dsigma_top, b.sigma_bot, b.dsigma_bot)
+                (b.sigma_top, dst, b.sigma_bot, dsb)
             );
-            assert_eq!((a.e_p, a.de_p, a.d2e_p), (b.e_p, b.de_p, b.d2e_p));
+            assert_eq!((a.e_p, a.de_p, a.d2e_p), (b.e_p, b.de_p, d2ep));
         }
     }
 

@@ -344,13 +344,8 @@ impl Actuator {
         self.line.eval(&self.laws, q, u_in);
         let mut events = ClampEvents::default();
         // Exact-length slices: the loop runs without bounds checks.
-        let (u, lvs, du_dq, d2u_dq2) = (
-            &self.line.u[..n],
-            &self.line.lv[..n],
-            &self.line.du_dq[..n],
-            &self.line.d2u_dq2[..n],
-        );
-        let (k, dk, d2k) = (&mut self.k[..n], &mut self.dk[..n], &mut self.d2k[..n]);
+        let (u, lvs, du_dq) = (&self.line.u[..n], &self.line.lv[..n], &self.line.du_dq[..n]);
+        let (k, dk) = (&mut self.k[..n], &mut self.dk[..n]);
         let (c, m_act, dm) = (&mut self.c[..n], &mut self.m_act[..n], &mut self.dm[..n]);
         let ks = self.ei_slope / self.seg;
         for i in 0..n {
@@ -360,7 +355,6 @@ impl Actuator {
             // k_i = EI(u_i)/(L/n); EI is linear in E_P.
             k[i] = (self.ei_slope * lv.e_p + self.ei_const) / self.seg;
             dk[i] = ks * lv.de_p * du;
-            d2k[i] = ks * (lv.d2e_p * du * du + lv.de_p * d2u_dq2[i]);
             c[i] = self.beta * k[i];
             // Eq. 5, bottom-left term.
             m_act[i] = self.moment_coef * lv.e_p * q[i];
