@@ -17,11 +17,6 @@
 //! `cargo bench --bench simulation -- work-precision` prints the work-precision table of
 //! Rodas4 on the default experiment (n = 5): error against an rtol = 1e-12 run, sampled
 //! every 0.1 s, relative to each output's range, versus work.
-//!
-//! `cargo bench --bench simulation -- accuracy` compares the two patterns of the table
-//! (`comm 0.01` and `4 steps`) at n = 5 and 50 with an rtol = 1e-12 run: the same error
-//! measure, at the four points both patterns reach (5, 10, 15, 20 s) and, for the
-//! importer's grid, at every 0.1 s.
 
 use std::time::Instant;
 
@@ -294,75 +289,9 @@ fn main() {
         work_precision();
     } else if args.iter().any(|a| a == "costs") {
         costs();
-    } else if args.iter().any(|a| a == "accuracy") {
-        accuracy();
     } else {
         table();
         println!();
         costs();
-    }
-}
-
-/// Error of `samples` (time, outputs) against the reference run `reference` (sampled every
-/// 0.1 s from 0.1 s on), relative to each output's range in the reference; only samples
-/// at a multiple of `every` seconds count. Returns (max error, worst output).
-fn error_against(
-    reference: &[[f64; 12]],
-    samples: &[(f64, [f64; 12])],
-    every: f64,
-) -> (f64, &'static str) {
-    let mut lo = [f64::INFINITY; 12];
-    let mut hi = [f64::NEG_INFINITY; 12];
-    for r in reference {
-        for k in 0..12 {
-            lo[k] = lo[k].min(r[k]);
-            hi[k] = hi[k].max(r[k]);
-        }
-    }
-    let mut worst = (0.0, PICK_NAMES[0]);
-    for (t, p) in samples {
-        let on_grid = (t / every - (t / every).round()).abs() < 1e-6;
-        let idx = (t / 0.1).round() as usize;
-        if !on_grid || idx == 0 || idx > reference.len() {
-            continue;
-        }
-        for k in 0..12 {
-            let e = (p[k] - reference[idx - 1][k]).abs() / (hi[k] - lo[k]);
-            if e > worst.0 {
-                worst = (e, PICK_NAMES[k]);
-            }
-        }
-    }
-    worst
-}
-
-fn accuracy() {
-    println!("Accuracy of the two patterns against an rtol = 1e-12 run (rtol 1e-6), error as in");
-    println!("`work-precision`: at 5, 10, 15, 20 s (both patterns) and at every 0.1 s (grid)");
-    println!(
-        "| n | pattern | steps | rejected | RHS | error at 5/10/15/20 s | error every 0.1 s |"
-    );
-    println!("|---|---|---|---|---|---|---|");
-    for n in [5, 50] {
-        let mut reference = Vec::new();
-        run(n, 1e-12, Mode::Comm(0.1), |_, o| reference.push(picks(o)));
-        for (name, mode) in [
-            ("comm 0.01", Mode::Comm(0.01)),
-            ("4 steps", Mode::HalfPeriods),
-        ] {
-            let mut samples = Vec::new();
-            let s = run(n, 1e-6, mode, |t, o| samples.push((t, picks(o))));
-            let (e4, w4) = error_against(&reference, &samples, 5.0);
-            let grid = if matches!(mode, Mode::Comm(_)) {
-                let (e, w) = error_against(&reference, &samples, 0.1);
-                format!("{e:.2e} ({w})")
-            } else {
-                "–".to_string()
-            };
-            println!(
-                "| {n} | {name} | {} | {} | {} | {e4:.2e} ({w4}) | {grid} |",
-                s.steps, s.rejected, s.rhs_evals
-            );
-        }
     }
 }
