@@ -57,19 +57,30 @@ pub fn deserialize(bytes: &[u8]) -> Result<Saved, String> {
         machine,
         MachineState::Instantiated | MachineState::InitializationMode
     );
+    check_initialized(machine.name(), stepping, configuring, &core)?;
+    Ok(Saved { machine, core })
+}
+
+/// The saved machine state must agree with the saved simulation: a stepping state (one
+/// after initialization) needs an initialized simulation, a configuring one (before it)
+/// must not have one. Shared by the FMI 2.0 and 3.0 FMU states.
+pub(crate) fn check_initialized(
+    state: &str,
+    stepping: bool,
+    configuring: bool,
+    core: &Simulation,
+) -> Result<(), String> {
     if stepping && !core.is_initialized() {
         return Err(format!(
-            "payload: state {} without an initialized simulation",
-            machine.name()
+            "payload: state {state} without an initialized simulation"
         ));
     }
     if configuring && core.is_initialized() {
         return Err(format!(
-            "payload: state {} with an initialized simulation",
-            machine.name()
+            "payload: state {state} with an initialized simulation"
         ));
     }
-    Ok(Saved { machine, core })
+    Ok(())
 }
 
 #[cfg(test)]

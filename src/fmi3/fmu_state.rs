@@ -59,18 +59,7 @@ pub fn deserialize(bytes: &[u8]) -> Result<Saved, String> {
         machine,
         MachineState::Instantiated | MachineState::InitializationMode
     );
-    if stepping && !core.is_initialized() {
-        return Err(format!(
-            "payload: state {} without an initialized simulation",
-            machine.name()
-        ));
-    }
-    if configuring && core.is_initialized() {
-        return Err(format!(
-            "payload: state {} with an initialized simulation",
-            machine.name()
-        ));
-    }
+    crate::fmi2::fmu_state::check_initialized(machine.name(), stepping, configuring, &core)?;
     Ok(Saved { machine, core })
 }
 
