@@ -144,25 +144,15 @@ impl Instance {
     /// failure the result is a Discard; [`Simulation::last_successful_time`] is then the
     /// last good time, which the export reports.
     pub fn do_step(&mut self, current: f64, h: f64) -> FmiResult {
-        let t = self.core.time();
-        let stats_before = self.core.stats();
-        let result = self.core.do_step_at(current, h);
-        if let Err(e @ SimError::Argument(_)) = result {
-            // Refused before stepping: nothing changed.
-            return Err(sim_failure(e));
+        let solver_log = self.logger.is_enabled(Category::Solver);
+        let report = self.core.do_step_reported(current, h, solver_log);
+        if let Some(line) = &report.work {
+            self.log(fmi2OK, Category::Solver, line);
         }
-        let warnings = self.core.take_warnings();
-        match result {
-            Ok(()) => {
-                if self.logger.is_enabled(Category::Solver) {
-                    let work = self.core.stats().since(stats_before);
-                    let line = format!("t = {t} -> {}: {work}", self.core.time());
-                    self.log(fmi2OK, Category::Solver, &line);
-                }
-                Ok(self.log_warnings(&warnings))
-            }
+        let status = self.log_warnings(&report.warnings);
+        match report.result {
+            Ok(()) => Ok(status),
             Err(e) => {
-                self.log_warnings(&warnings);
                 if matches!(e, SimError::Solver { .. }) {
                     self.machine = MachineState::StepDiscarded;
                 }

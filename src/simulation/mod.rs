@@ -75,6 +75,17 @@ fn time_close(a: f64, b: f64) -> bool {
     (a - b).abs() <= TIME_RTOL * a.abs().max(b.abs()).max(1.0)
 }
 
+/// What [`Simulation::do_step_reported`] did.
+#[derive(Debug)]
+pub struct StepReport {
+    /// The step's result.
+    pub result: Result<(), SimError>,
+    /// Warnings raised by the step, for the log.
+    pub warnings: Vec<String>,
+    /// The solver's work over the step, when asked for and the step succeeded.
+    pub work: Option<String>,
+}
+
 /// One co-simulation instance (see the module doc).
 #[derive(Clone, Debug)]
 pub struct Simulation {
@@ -405,6 +416,32 @@ impl Simulation {
     /// the numerics exist.
     pub fn integrator(&self) -> Option<&Rodas4> {
         self.numerics.as_ref().map(Numerics::solver)
+    }
+
+    /// [`Simulation::do_step_at`] as the FMI layers report it: the result, the warnings
+    /// the step raised (none when it was refused before stepping: nothing changed), and,
+    /// when `work_line` and the step succeeded, the solver's work as one log line
+    /// ("t = a -> b: N steps, …"), formatted only then.
+    pub fn do_step_reported(&mut self, current: f64, h: f64, work_line: bool) -> StepReport {
+        let t = self.time();
+        let before = self.stats();
+        let result = self.do_step_at(current, h);
+        if let Err(SimError::Argument(_)) = result {
+            return StepReport {
+                result,
+                warnings: Vec::new(),
+                work: None,
+            };
+        }
+        let work = (work_line && result.is_ok()).then(|| {
+            let work = self.stats().since(before);
+            format!("t = {t} -> {}: {work}", self.time())
+        });
+        StepReport {
+            result,
+            warnings: self.take_warnings(),
+            work,
+        }
     }
 
     /// Messages for inputs set far outside the physical scale since the last call (each
