@@ -17,6 +17,12 @@
 //! `cargo bench --bench simulation -- work-precision` prints the work-precision table of
 //! Rodas4 on the default experiment (n = 5): error against an rtol = 1e-12 run, sampled
 //! every 0.1 s, relative to each output's range, versus work.
+//!
+//! `cargo bench --bench simulation -- patterns [n ...]` prints, for n = 5 and 50 (or the n
+//! given), the work and the error of the importer's patterns against rtol 1e-12 runs of the
+//! same pattern: the 4 do_steps, the 2000 × 0.01 s grid and (n = 5) the 1 kHz sine loop.
+//! Errors as in the work-precision table, sampled every 0.1 s (the 4-do_step run only at
+//! its 4 communication points, so the grid's error is also given at those points).
 
 use std::time::Instant;
 
@@ -283,9 +289,97 @@ fn costs() {
     }
 }
 
+/// Max over the sample pairs (x, x_ref) and the 12 outputs of |x − x_ref| / range, the
+/// range of each output over all of `reference`.
+fn sampled_error<'a>(
+    pairs: impl Iterator<Item = (&'a [f64; 12], &'a [f64; 12])>,
+    reference: &[[f64; 12]],
+) -> f64 {
+    let mut range = [0.0; 12];
+    for (k, r) in range.iter_mut().enumerate() {
+        let lo = reference.iter().map(|x| x[k]).fold(f64::INFINITY, f64::min);
+        let hi = reference
+            .iter()
+            .map(|x| x[k])
+            .fold(f64::NEG_INFINITY, f64::max);
+        *r = hi - lo;
+    }
+    let mut err = 0.0f64;
+    for (x, r) in pairs {
+        for k in 0..12 {
+            err = err.max((x[k] - r[k]).abs() / range[k]);
+        }
+    }
+    err
+}
+
+/// Work and error of the importer's patterns (module doc).
+fn patterns(ns: &[usize]) {
+    println!("Patterns at rtol 1e-6 against rtol 1e-12 runs of the same pattern (error as in work-precision)");
+    println!("| n | pattern | steps | rejected | RHS | LU | error, 0.1 s samples | error at 5, 10, 15, 20 s |");
+    println!("|---|---|---|---|---|---|---|---|");
+    for &n in ns {
+        // The outputs after every `every`-th communication step.
+        let collect = |rtol: f64, mode: Mode, every: usize| {
+            let mut rows = Vec::new();
+            let mut k = 0usize;
+            let s = run(n, rtol, mode, |_, o| {
+                k += 1;
+                if k % every == 0 {
+                    rows.push(picks(o));
+                }
+            });
+            (rows, s)
+        };
+        // Samples every 0.1 s; the half-period ends are every 50th.
+        let halves = |rows: &[[f64; 12]]| -> Vec<[f64; 12]> {
+            rows.iter().skip(49).step_by(50).copied().collect()
+        };
+        let row = |name: &str, s: Stats, e01: Option<f64>, e5: f64| {
+            let e01 = e01.map_or("–".to_string(), |e| format!("{e:.2e}"));
+            println!(
+                "| {n} | {name} | {} | {} | {} | {} | {e01} | {e5:.2e} |",
+                s.steps, s.rejected, s.rhs_evals, s.lu_decomps
+            );
+        };
+        let (reference, _) = collect(1e-12, Mode::Comm(0.1), 1);
+        let ref_half = halves(&reference);
+        let (long, s_long) = collect(1e-6, Mode::HalfPeriods, 1);
+        let (grid, s_grid) = collect(1e-6, Mode::Comm(0.01), 10);
+        row(
+            "4 do_steps",
+            s_long,
+            None,
+            sampled_error(long.iter().zip(&ref_half), &reference),
+        );
+        row(
+            "2000 × 0.01 s",
+            s_grid,
+            Some(sampled_error(grid.iter().zip(&reference), &reference)),
+            sampled_error(halves(&grid).iter().zip(&ref_half), &reference),
+        );
+        if n == 5 {
+            let (sine_ref, _) = collect(1e-12, Mode::Sine1kHz, 100);
+            let (sine, s_sine) = collect(1e-6, Mode::Sine1kHz, 100);
+            row(
+                "1 kHz sine",
+                s_sine,
+                Some(sampled_error(sine.iter().zip(&sine_ref), &sine_ref)),
+                sampled_error(halves(&sine).iter().zip(&halves(&sine_ref)), &sine_ref),
+            );
+        }
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if args.iter().any(|a| a == "work-precision") {
+    if let Some(i) = args.iter().position(|a| a == "patterns") {
+        let ns: Vec<usize> = args[i + 1..]
+            .iter()
+            .filter_map(|a| a.parse().ok())
+            .collect();
+        patterns(if ns.is_empty() { &[5, 50] } else { &ns });
+    } else if args.iter().any(|a| a == "work-precision") {
         work_precision();
     } else if args.iter().any(|a| a == "costs") {
         costs();
