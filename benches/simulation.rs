@@ -325,7 +325,7 @@ fn patterns(ns: &[usize]) {
             let mut k = 0usize;
             let s = run(n, rtol, mode, |_, o| {
                 k += 1;
-                if k % every == 0 {
+                if k.is_multiple_of(every) {
                     rows.push(picks(o));
                 }
             });

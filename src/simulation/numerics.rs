@@ -6,8 +6,10 @@
 //! extension; the next step continues from the integrator's own state when the input
 //! over it is the very function the steps assumed (the same held value, or the same ramp,
 //! bit for bit). A changed input value is a discontinuity of the right-hand side: the
-//! integrator lands on the communication point and its controller restarts
-//! (`notify_discontinuity`) instead of stumbling over the jump; a changed slope only lands it.
+//! integrator lands on the communication point, so that no step straddles the jump, and
+//! its first step from there tries the carried step size, with its own error estimate to
+//! tell a small change from a large one (`notify_discontinuity`); a changed slope only
+//! lands it.
 //! A step that starts with such a change lands exactly on its end (the importer is
 //! likely to change the input again there, and a look-ahead would be thrown away).
 //!
@@ -255,7 +257,7 @@ impl Numerics {
 
     /// Decide what the integrator may assume for the step from `t0`: when the inputs and
     /// slopes give the function it assumed already (bit for bit), it continues; a new
-    /// value is a jump (land on `t0`, restart the controller); new slopes alone are a kink
+    /// value is a jump (land on `t0`, `notify_discontinuity`); new slopes alone are a kink
     /// (land on `t0`). Returns whether the function changed.
     fn assume_input(&mut self, t0: f64, inputs: &[f64; 3], slopes: &[f64; 3]) -> bool {
         let wanted = Input {

@@ -17,7 +17,7 @@
 
 use super::look_ahead::Continuation;
 use super::roots::{fourth_root, nth_root};
-use super::state::{IntegratorState, FLAG_HISTORY, FLAG_NEED_INIT, FLAG_REJECTED};
+use super::state::{IntegratorState, FLAG_HISTORY, FLAG_JUMP, FLAG_NEED_INIT, FLAG_REJECTED};
 use super::{OdeSystem, SolverError, Stats, Tolerances};
 
 // Hairer–Wanner RODAS coefficients (rodas.f, ROCOE, METH = 1), in the W-transformed form.
@@ -87,6 +87,11 @@ pub const MAX_REJECTIONS: u32 = 60;
 /// Take the remaining distance in one step when it is below this multiple of h
 /// (avoids a tiny last step before a stop time).
 const STRETCH: f64 = 1.05;
+/// The first attempt after an input jump whose error estimate exceeds this is bounded by
+/// the initial step-size estimate as well: its shrink factor SAFETY·err^(−¼) would fall
+/// below RATIO_MIN, so the jump is large for the carried step (see `notify_discontinuity`).
+const JUMP_LARGE: f64 =
+    (SAFETY / RATIO_MIN) * (SAFETY / RATIO_MIN) * (SAFETY / RATIO_MIN) * (SAFETY / RATIO_MIN);
 
 /// Controller memory: everything besides (t, y) that shapes the next steps.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -129,15 +134,30 @@ enum Failure {
 ///
 /// | rtol  | error (worst output) | error(i) | error(θ_tip) | steps | rejected | RHS    | LU    |
 /// |-------|----------------------|----------|--------------|-------|----------|--------|-------|
-/// | 1e-4  | 2.55e-5 (W_act)      | 1.3e-6   | 3.1e-6       | 378   | 14       | 2423   | 392   |
-/// | 1e-5  | 3.93e-6 (E_kin)      | 1.7e-7   | 4.6e-7       | 666   | 18       | 4206   | 684   |
-/// | 1e-6  | 2.31e-7 (E_kin)      | 4.7e-8   | 5.3e-8       | 1298  | 32       | 8114   | 1329  |
-/// | 1e-7  | 4.25e-8 (E_kin)      | 3.0e-9   | 4.7e-9       | 2521  | 47       | 15553  | 2567  |
-/// | 1e-8  | 4.58e-9 (E_kin)      | 1.8e-9   | 2.7e-10      | 4970  | 57       | 30305  | 5025  |
-/// | 1e-9  | 2.83e-10 (E_kin)     | 1.1e-10  | 1.6e-11      | 10338 | 76       | 62608  | 10411 |
-/// | 1e-10 | 7.49e-11 (E_kin)     | 7.0e-12  | 8.9e-13      | 22422 | 114      | 135302 | 22534 |
+/// | 1e-4  | 3.28e-5 (W_act)      | 1.2e-6   | 3.1e-6       | 384   | 19       | 2481   | 403   |
+/// | 1e-5  | 3.93e-6 (E_kin)      | 1.7e-7   | 4.6e-7       | 666   | 21       | 4221   | 687   |
+/// | 1e-6  | 2.31e-7 (E_kin)      | 4.7e-8   | 5.3e-8       | 1298  | 35       | 8129   | 1332  |
+/// | 1e-7  | 4.25e-8 (E_kin)      | 3.0e-9   | 4.7e-9       | 2521  | 50       | 15568  | 2570  |
+/// | 1e-8  | 4.58e-9 (E_kin)      | 1.8e-9   | 2.7e-10      | 4970  | 60       | 30320  | 5028  |
+/// | 1e-9  | 2.83e-10 (E_kin)     | 1.1e-10  | 1.6e-11      | 10338 | 79       | 62623  | 10414 |
+/// | 1e-10 | 7.49e-11 (E_kin)     | 7.0e-12  | 8.9e-13      | 22422 | 117      | 135317 | 22537 |
 ///
-/// (With the look-ahead of look_ahead.rs: steps are no longer cut at the 0.1 s samples.)
+/// (With the look-ahead of look_ahead.rs: steps are no longer cut at the 0.1 s samples.
+/// Since the first step after an input jump tries the carried proposal instead of a fresh
+/// initial estimate (`notify_discontinuity`), each of the four ±2.2 V jumps costs about one
+/// more rejected attempt, whose large error then brings in the initial estimate: from 1e-5
+/// on the steps and errors are the same as before, the rejections 3 more; at 1e-4 the
+/// sequence changed, 378 → 384 steps and 2.55e-5 → 3.28e-5.)
+///
+/// Where an input changes a little at every communication point, the restart mattered: the
+/// 1 kHz loop (U = sin 2πt set before each of 20 000 do_steps of 1 ms, n = 5, rtol 1e-6)
+/// took 44 785 steps, 182 rejected, 289 621 RHS (2.24 steps and 14.5 RHS per 1 ms) with a
+/// fresh estimate after every change, and takes 30 645 steps, 447 rejected, 186 107 RHS
+/// (1.53 and 9.3 per 1 ms) now; its error against an rtol 1e-12 run of the same loop is
+/// 3.97e-8 (before 2.65e-8), `cargo bench --bench simulation -- patterns`. One step per
+/// 1 ms is out of reach at this tolerance: the ZOH jump excites the chain's θ̇ modes, and
+/// a 1 ms step from a jump at the sine's steepest point has an error estimate of 2.6
+/// (0.85 for 0.5 ms); about half of the 1 ms intervals need two steps.
 /// E_kin, the worst output from 1e-5 on, follows the θ̇ atol. Its floor was 1e-10 rad/s,
 /// which at rtol 1e-10 and in the 1e-12 reference was the same atol: E_kin then missed
 /// rtol at 1e-10 (2.66e-10, for 20882 steps). With the floor at 1e-13 rad/s
@@ -284,11 +304,28 @@ impl Rodas4 {
     }
 
     /// The input jumped (or the system changed otherwise): land on the output point (when
-    /// ahead of it), forget the controller's history and estimate the next step afresh,
-    /// bounded by the current proposal.
+    /// ahead of it) and forget the controller's error history. Rosenbrock methods are
+    /// one-step methods: a jump at the step start is no discontinuity inside the step, so
+    /// the next step tries the carried proposal and its error estimate decides:
+    ///
+    /// - the remaining distance to the stop point is taken in one step when it is within
+    ///   proposal/SAFETY (the proposal's margin; else the usual `STRETCH`);
+    /// - a rejected first attempt shrinks as usual, and when its error exceeds
+    ///   `JUMP_LARGE` (a large jump for this step size) the retry is bounded by Hairer's
+    ///   initial step estimate too, as every step after a jump was before;
+    /// - an accepted first attempt keeps the carried proposal for the next step: the
+    ///   transient a jump excites is front-loaded (its error estimate grows like h^1.5,
+    ///   not h⁴, on the trilayer), and says little about the steps after it.
+    ///
+    /// Measured on the 1 kHz sine loop (U changed before every 1 ms do_step) and the
+    /// default experiment's square wave, `cargo bench --bench simulation -- patterns`:
+    /// see the doc comment of [`Rodas4`].
     pub fn notify_discontinuity(&mut self) {
         self.land();
-        self.ctl.flags = FLAG_NEED_INIT;
+        // A cold start (no proposal yet) keeps its initial estimate.
+        if self.ctl.flags & FLAG_NEED_INIT == 0 {
+            self.ctl.flags = FLAG_JUMP;
+        }
     }
 
     /// Everything that affects the future of the run, as plain data.
@@ -392,7 +429,9 @@ impl Rodas4 {
             // split a remainder below 2h evenly instead of leaving a sliver.
             let remaining = limit - self.t;
             let h_proposed = self.ctl.h;
-            let (mut h, mut last) = if remaining <= STRETCH * h_proposed {
+            let jump = self.ctl.flags & FLAG_JUMP != 0;
+            let stretch = if jump { 1.0 / SAFETY } else { STRETCH };
+            let (mut h, mut last) = if remaining <= stretch * h_proposed {
                 (remaining, true)
             } else if remaining < 2.0 * h_proposed {
                 (0.5 * remaining, false)
@@ -448,7 +487,11 @@ impl Rodas4 {
                     };
                     // Never grow right after a rejection (ratio < 1 here for err > 1).
                     self.ctl.h = h * ratio.min(1.0);
-                    self.ctl.flags |= FLAG_REJECTED;
+                    if jump && matches!(other, Ok(err) if err > JUMP_LARGE) {
+                        let h0 = self.initial_step(sys, t_end);
+                        self.ctl.h = self.ctl.h.min(h0);
+                    }
+                    self.ctl.flags = (self.ctl.flags | FLAG_REJECTED) & !FLAG_JUMP;
                     if rejections >= MAX_REJECTIONS
                         || self.ctl.h <= 4.0 * f64::EPSILON * self.t.abs().max(f64::MIN_POSITIVE)
                     {
@@ -590,7 +633,12 @@ impl Rodas4 {
         if c.flags & FLAG_REJECTED != 0 {
             h_new = h_new.min(h);
         }
-        c.flags = (c.flags | FLAG_HISTORY) & !FLAG_REJECTED;
+        // The first step after an input jump keeps the proposal it was tried with
+        // (`notify_discontinuity`).
+        if c.flags & FLAG_JUMP != 0 {
+            h_new = h_new.max(h_proposed);
+        }
+        c.flags = (c.flags | FLAG_HISTORY) & !(FLAG_REJECTED | FLAG_JUMP);
         // A step shortened to land on t_end says little about the step the solution
         // allows: carry the earlier proposal over, unless this step's error forbids it.
         if last && h < h_proposed {

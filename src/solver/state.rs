@@ -19,7 +19,10 @@ pub const FLAG_HISTORY: u64 = 1;
 pub const FLAG_REJECTED: u64 = 2;
 /// Bit of [`IntegratorState::flags`]: the next step starts with an initial step-size estimate.
 pub const FLAG_NEED_INIT: u64 = 4;
-const FLAGS_KNOWN: u64 = FLAG_HISTORY | FLAG_REJECTED | FLAG_NEED_INIT;
+/// Bit of [`IntegratorState::flags`]: the input jumped at the step start; the first attempt
+/// tries the carried proposal and may shrink below the usual ratio limit.
+pub const FLAG_JUMP: u64 = 8;
+const FLAGS_KNOWN: u64 = FLAG_HISTORY | FLAG_REJECTED | FLAG_NEED_INIT | FLAG_JUMP;
 
 /// A snapshot of a [`super::Rodas4`]: restore it with `set_state` and the run continues
 /// bit for bit.
@@ -36,7 +39,7 @@ pub struct IntegratorState {
     /// Error norm of the last accepted step, at least 1e-2 (Gustafsson predictor memory).
     pub err_acc: f64,
     /// Controller flags (bits): 1 a step history exists, 2 the last step was rejected,
-    /// 4 the next step must estimate its initial size.
+    /// 4 the next step must estimate its initial size, 8 the input jumped at the step start.
     pub flags: u64,
     /// Cumulative work counters.
     pub stats: Stats,

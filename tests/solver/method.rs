@@ -196,10 +196,26 @@ fn restart_after_an_input_jump_is_cheap_and_accurate() {
     let after = s.stats();
     let exact = 1.0 - (-100.0f64 * 0.1).exp();
     assert!((s.y()[0] - exact).abs() < 1e-7, "{} vs {exact}", s.y()[0]);
+    // The long carried step fails its error test by far, and the retry starts from the
+    // initial step estimate instead of shrinking by the ratio limit step after step.
     assert!(
         after.rejected - before.rejected <= 2,
         "{before:?} {after:?}"
     );
-    // The restart estimated a small first step instead of keeping the long one.
     assert!(h_before > 0.05, "h before the jump {h_before}");
+
+    // A jump the carried step can take: tried as it is, no initial estimate (whose one
+    // extra evaluation of f would break 6 per step + 5 per rejection), and the proposal
+    // after it is at least the carried one.
+    s.advance_to(&mut sys, 2.0, 100_000).unwrap();
+    let h_before = s.step_size();
+    u.set(1.0 + 1e-9);
+    s.notify_discontinuity();
+    let before = s.stats();
+    s.advance_to(&mut sys, 2.0 + h_before, 100_000).unwrap();
+    let after = s.stats();
+    assert_eq!(after.steps - before.steps, 1, "{before:?} {after:?}");
+    assert_eq!(after.rejected, before.rejected);
+    assert_eq!(after.rhs_evals - before.rhs_evals, 6);
+    assert!(s.step_size() >= h_before, "{} < {h_before}", s.step_size());
 }

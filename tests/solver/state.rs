@@ -26,10 +26,12 @@ fn bits(y: &[f64]) -> Vec<u64> {
 fn restored_run_continues_bit_for_bit() {
     let mut sys = van_der_pol();
     let mut a = solver();
-    // Run A to t1 in communication steps, with a discontinuity notice on the way.
+    // Run A to t1 in communication steps, with a discontinuity notice on the way and one
+    // right before the snapshot (the first step after a jump is tried differently, so that
+    // is part of the state).
     for k in 1..=37 {
         a.advance_to(&mut sys, k as f64 * 0.0271, 100_000).unwrap();
-        if k == 20 {
+        if k == 20 || k == 37 {
             a.notify_discontinuity();
         }
     }
