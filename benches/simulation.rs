@@ -22,7 +22,9 @@
 //! given), the work and the error of the importer's patterns against rtol 1e-12 runs of the
 //! same pattern: the 4 do_steps, the 2000 × 0.01 s grid and (n = 5) the 1 kHz sine loop.
 //! Errors as in the work-precision table, sampled every 0.1 s (the 4-do_step run only at
-//! its 4 communication points, so the grid's error is also given at those points).
+//! its 4 communication points, so the grid's error is also given at those points);
+//! `-- patterns all-points` also gives the grid's error at all 2000 points against an rtol
+//! 1e-12 run of the grid.
 
 use std::time::Instant;
 
@@ -304,13 +306,13 @@ fn sampled_error<'a>(
             .fold(f64::NEG_INFINITY, f64::max);
         *r = hi - lo;
     }
-    let mut err = 0.0f64;
+    let mut err = [0.0f64; 12];
     for (x, r) in pairs {
         for k in 0..12 {
-            err = err.max((x[k] - r[k]).abs() / range[k]);
+            err[k] = err[k].max((x[k] - r[k]).abs() / range[k]);
         }
     }
-    err
+    err.iter().copied().fold(0.0, f64::max)
 }
 
 /// Work and error of the importer's patterns (module doc).
@@ -345,7 +347,15 @@ fn patterns(ns: &[usize]) {
         let (reference, _) = collect(1e-12, Mode::Comm(0.1), 1);
         let ref_half = halves(&reference);
         let (long, s_long) = collect(1e-6, Mode::HalfPeriods, 1);
-        let (grid, s_grid) = collect(1e-6, Mode::Comm(0.01), 10);
+        let (grid_all, s_grid) = collect(1e-6, Mode::Comm(0.01), 1);
+        let grid: Vec<[f64; 12]> = grid_all.iter().skip(9).step_by(10).copied().collect();
+        if std::env::args().any(|a| a == "all-points") {
+            let (ref_all, _) = collect(1e-12, Mode::Comm(0.01), 1);
+            println!(
+                "n = {n}: grid error at all 2000 points against an rtol 1e-12 run of the grid: {:.2e}",
+                sampled_error(grid_all.iter().zip(&ref_all), &ref_all)
+            );
+        }
         row(
             "4 do_steps",
             s_long,
