@@ -51,8 +51,8 @@
 //! the first landing θ_tip's error is 13× that with it): the check does real work. A
 //! tolerance of 4 would be as accurate as the 4-do_step run at its points for 1.16× its
 //! steps, but it lets the stiff extension error through where it matters: Prothero–Robinson
-//! at λ = −1e5, rtol 1e-4 (tests/solver/look_ahead.rs) then reports 5.3e-4 from the
-//! extension, against 2.0e-9 when landing. At n = 5 the check decides nothing here (1300
+//! at λ = −1e5, rtol 1e-4 (tests/solver/look_ahead.rs, bound 2·rtol) then reports 5.3e-4
+//! from the extension (2.5e-4 with tolerance 2), against 2.0e-9 when landing. At n = 5 the check decides nothing here (1300
 //! steps with it, with tolerance 8 and without). A check that tells a poor Hermite slope
 //! from a poor extension (one that does not amplify the stiff components' error by h·|λ|)
 //! is what would let the n = 50 grid keep its long steps.
