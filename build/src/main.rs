@@ -22,7 +22,10 @@ commands:
                     libraries; for darwin64 slices, install name, minimum macOS, signature)
   codegen [--check] write (or check) the generated files: modelDescription.xml, the
                     README's variable table, examples/trilayer_sweep/default_experiment.json
-  bench             cargo bench --bench simulation and the Python benchmarks";
+  bench             cargo bench --bench simulation and the Python benchmarks
+  venv              make .venv with every pinned lock of requirements/ (what `test` needs)
+  install-tools     as root: what `test` installs with apt-get when it is missing (the
+                    cross toolchains of scripts/install-cross.sh, chromium, libtbb12)";
 
 /// `cargo fmu inspect PLATFORM FILE`.
 fn inspect(platform: &str, file: &str) -> fmu_build::Result<()> {
@@ -51,6 +54,8 @@ fn main() -> ExitCode {
             fmu_build::platforms::testing::test_platforms(false)
         }
         ["bench"] => commands::bench(),
+        ["venv"] => fmu_build::venv::ensure_for(fmu_build::venv::FOR_TEST).map(|_| ()),
+        ["install-tools"] => commands::test::install_tools(),
         ["help" | "--help" | "-h"] => {
             println!("{USAGE}");
             Ok(())

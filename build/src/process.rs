@@ -149,3 +149,109 @@ pub fn target_dir() -> PathBuf {
         None => crate::repo_root().join("target"),
     }
 }
+
+/// A command started in the background (an install that waits on the network while the
+/// foreground compiles), its stdout and stderr going to a log file. [`Background::join`]
+/// waits for it and prints the log; dropping it waits too (an apt-get or pip install is
+/// never cut off halfway).
+pub struct Background {
+    what: String,
+    child: Option<std::process::Child>,
+    log: PathBuf,
+    started: Instant,
+}
+
+impl Background {
+    /// Start `c` with its output going to `log`.
+    pub fn spawn(c: &mut Command, log: PathBuf) -> Result<Background> {
+        let what = describe(c);
+        let io = |source| Error::Io {
+            path: log.clone(),
+            source,
+        };
+        if let Some(dir) = log.parent() {
+            std::fs::create_dir_all(dir).map_err(io)?;
+        }
+        let out = std::fs::File::create(&log).map_err(io)?;
+        let err = out.try_clone().map_err(io)?;
+        let child = c
+            .stdin(std::process::Stdio::null())
+            .stdout(out)
+            .stderr(err)
+            .spawn()
+            .map_err(|e| Error::Command {
+                what: what.clone(),
+                detail: format!("could not start: {e}"),
+            })?;
+        eprintln!(
+            "    started in the background: {what}\n    (output: {})",
+            log.display()
+        );
+        Ok(Background {
+            what,
+            child: Some(child),
+            log,
+            started: Instant::now(),
+        })
+    }
+
+    /// Wait for it to end, print what it printed; an error unless it exited with 0.
+    pub fn join(mut self) -> Result<()> {
+        self.wait()
+    }
+
+    fn wait(&mut self) -> Result<()> {
+        let Some(mut child) = self.child.take() else {
+            return Ok(());
+        };
+        let waited = Instant::now();
+        let st = child.wait().map_err(|e| Error::Command {
+            what: self.what.clone(),
+            detail: format!("could not wait for it: {e}"),
+        })?;
+        banner(&format!(
+            "ran in the background: {} ({} s, of which waited for here: {} s)",
+            short(&self.what),
+            seconds(self.started.elapsed()),
+            seconds(waited.elapsed())
+        ));
+        eprintln!("    $ {}", self.what);
+        let text = std::fs::read_to_string(&self.log).unwrap_or_default();
+        for line in text.lines() {
+            eprintln!("    | {line}");
+        }
+        if st.success() {
+            Ok(())
+        } else {
+            Err(Error::Command {
+                what: self.what.clone(),
+                detail: format!("exit status {}", code(st)),
+            })
+        }
+    }
+}
+
+impl Drop for Background {
+    fn drop(&mut self) {
+        if self.child.is_some() {
+            eprintln!(
+                "    waiting for the background {} to end",
+                short(&self.what)
+            );
+            let _ = self.wait();
+        }
+    }
+}
+
+/// CPU seconds (user + system) of this process's children that have ended and been waited
+/// for, from /proc/self/stat (Linux); `None` elsewhere.
+pub fn children_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // The fields after the command name (which is in parentheses and may hold spaces):
+    // state is field 3, cutime and cstime are fields 16 and 17, in clock ticks (USER_HZ,
+    // 100 on Linux).
+    let rest = &stat[stat.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split(' ').collect();
+    let ticks = |i: usize| fields.get(i - 3)?.parse::<f64>().ok();
+    Some((ticks(16)? + ticks(17)?) / 100.0)
+}

@@ -64,11 +64,13 @@ fn libraries(platforms: &[Platform]) -> Result<(Libraries, Vec<String>)> {
         fmi3: Vec::new(),
     };
     let mut summary = Vec::new();
-    for (p, t) in toolchains {
-        banner(&format!(
-            "building the FMU's library for {p} (release, cdylib only)"
-        ));
-        let built = build::build(p, &t)?;
+    let names: Vec<&str> = toolchains.iter().map(|(p, _)| p.name()).collect();
+    banner(&format!(
+        "building the FMU's library for {} (release, cdylib only)",
+        names.join(", ")
+    ));
+    for built in build::build_all(&toolchains)? {
+        let p = built.platform;
         let facts = inspect::inspect(p, &built.library)?;
         for f in &facts {
             eprintln!("    {p}: {f}");

@@ -6,7 +6,7 @@
 //! 1. `cargo fmt --all -- --check`
 //! 2. `cargo clippy --workspace --all-targets -- -D warnings`
 //! 3. `cargo doc --no-deps -p trilayer-fmu` with `RUSTDOCFLAGS=-D warnings` (every public
-//!    item documented)
+//!    item documented; the dev profile, reusing clippy's checked dependencies)
 //! 4. `cargo test --profile opt --workspace`: optimized (the physics tests integrate stiff
 //!    systems) without fat LTO (Cargo.toml's `opt` profile, the one `cargo fmu` itself runs
 //!    in, so nothing is rebuilt between the tool, the tests and `package`)
@@ -40,7 +40,9 @@ use std::cell::RefCell;
 
 use super::{codegen, package};
 use crate::platforms::{testing, Platform};
-use crate::process::{available, banner, cargo, code, run, seconds, status};
+use crate::process::{
+    available, banner, cargo, children_cpu_seconds, code, run, seconds, status, Background,
+};
 use crate::{repo_root, venv, Error, Result};
 
 /// pytest's exit code when it collected no tests.
@@ -162,22 +164,30 @@ fn chromium() -> std::result::Result<PathBuf, String> {
             .args(args)
             .env("DEBIAN_FRONTEND", "noninteractive"))
     };
-    apt(&["update", "-q"])
-        .and_then(|()| apt(&["install", "-y", "-q", "--no-install-recommends", "chromium"]))
+    // The package lists are usually fresh (scripts/install-cross.sh updated them just
+    // before, in the same background install): update only when the install fails.
+    apt(&["install", "-y", "-q", "--no-install-recommends", "chromium"])
+        .or_else(|_| {
+            apt(&["update", "-q"])
+                .and_then(|()| apt(&["install", "-y", "-q", "--no-install-recommends", "chromium"]))
+        })
         .map_err(|e| format!("apt-get install chromium failed: {e}"))?;
     which(CHROMIUM).ok_or_else(|| "apt-get installed chromium but it is not on PATH".into())
 }
 
 /// ecospy's engine links Intel TBB (`libtbb.so.12`): Debian's libtbb12, installed with
 /// apt-get when missing and we are root; otherwise the reason it is missing.
-fn libtbb() -> std::result::Result<(), String> {
-    let present = [
+fn libtbb_present() -> bool {
+    [
         "/usr/lib/x86_64-linux-gnu/libtbb.so.12",
         "/usr/lib/libtbb.so.12",
     ]
     .iter()
-    .any(|p| Path::new(p).is_file());
-    if present {
+    .any(|p| Path::new(p).is_file())
+}
+
+fn libtbb() -> std::result::Result<(), String> {
+    if libtbb_present() {
         return Ok(());
     }
     if !can_apt() {
@@ -197,6 +207,72 @@ fn libtbb() -> std::result::Result<(), String> {
         .map_err(|e| format!("apt-get install libtbb12 failed: {e}"))
 }
 
+/// `cargo fmu install-tools`: as root on Debian, everything `cargo fmu test` installs
+/// with apt-get and pip outside the Python venv when it is missing: the cross toolchains
+/// (scripts/install-cross.sh), Chromium and libtbb12. Without root it installs nothing
+/// (the test steps then say what is missing).
+pub fn install_tools() -> Result<()> {
+    testing::install_missing()?;
+    if can_apt() {
+        chromium().map_err(Error::Check)?;
+        libtbb().map_err(Error::Check)?;
+    }
+    Ok(())
+}
+
+/// Would [`install_tools`] install anything here?
+fn tools_to_install() -> bool {
+    testing::can_install_missing()
+        || (can_apt() && (which(CHROMIUM).is_none() || !libtbb_present()))
+}
+
+/// The installs that wait on the network (pip's and apt-get's downloads), started before
+/// the first step so that they run while the Rust steps keep both cores busy; each step
+/// that needs one waits for it, prints its output and then does its own install as
+/// before (which finds everything in place; or, if the background one failed, fails
+/// itself with the message).
+struct Prefetch {
+    venv: RefCell<Option<Background>>,
+    tools: RefCell<Option<Background>>,
+}
+
+impl Prefetch {
+    fn start() -> Prefetch {
+        let log_dir = crate::process::target_dir().join("fmu-test");
+        let own = std::env::current_exe();
+        let spawn = |arg: &str| -> Option<Background> {
+            let exe = own.as_ref().ok()?;
+            Background::spawn(
+                Command::new(exe).arg(arg).current_dir(repo_root()),
+                log_dir.join(format!("{arg}.log")),
+            )
+            .map_err(|e| eprintln!("    {arg} could not start in the background: {e}"))
+            .ok()
+        };
+        banner("installs that download, started in the background");
+        let venv = spawn("venv");
+        let tools = if tools_to_install() {
+            spawn("install-tools")
+        } else {
+            None
+        };
+        Prefetch {
+            venv: RefCell::new(venv),
+            tools: RefCell::new(tools),
+        }
+    }
+
+    /// Wait for one; its failure is printed, not returned (the step's own install runs next
+    /// and says what is wrong).
+    fn wait(job: &RefCell<Option<Background>>) {
+        if let Some(b) = job.borrow_mut().take() {
+            if let Err(e) = b.join() {
+                eprintln!("    the background install failed ({e}); trying again here");
+            }
+        }
+    }
+}
+
 pub fn test() -> Result<()> {
     let root = repo_root();
     let started = Instant::now();
@@ -205,6 +281,7 @@ pub fn test() -> Result<()> {
     let browser_dir = root.join("tests/browser");
     let has = |tool: &str| available("cargo", &[tool, "--version"]);
     let prepared = RefCell::new(testing::Prepared::default());
+    let prefetch = Prefetch::start();
     let mut steps: Vec<Step> = Vec::new();
 
     steps.push(if has("fmt") {
@@ -235,16 +312,16 @@ pub fn test() -> Result<()> {
         )
     });
     // The FMU crate's rustdoc: every public item documented (`#![warn(missing_docs)]`), no
-    // broken or private intra-doc link. Only the crate itself, with the tests' profile, so
-    // that it reuses their dependency builds.
+    // broken or private intra-doc link. Only the crate itself, in the dev profile of the
+    // clippy step: rustdoc needs the dependencies checked (metadata only), and those of
+    // clippy's `cargo check` serve (in the tests' `opt` profile it checked them all again,
+    // 54 s on a fresh target).
     steps.push(Step::run("cargo doc", || {
         run(cargo().env("RUSTDOCFLAGS", "-D warnings").args([
             "doc",
             "--no-deps",
             "-p",
             "trilayer-fmu",
-            "--profile",
-            "opt",
         ]))
     }));
     steps.push(Step::run("cargo test", || {
@@ -263,6 +340,7 @@ pub fn test() -> Result<()> {
     });
     steps.push(Step::run("codegen --check", || codegen(true)));
     steps.push(Step::run("python venv", || {
+        Prefetch::wait(&prefetch.venv);
         venv::ensure_for(venv::FOR_TEST).map(|_| ())
     }));
     let ruff_root = root.clone();
@@ -279,6 +357,7 @@ pub fn test() -> Result<()> {
         .map_err(|e| Error::Check(format!("{e}\n    run `.venv/bin/ruff format` and commit")))
     }));
     steps.push(Step::run("cross toolchains", || {
+        Prefetch::wait(&prefetch.tools);
         *prepared.borrow_mut() = testing::prepare()?;
         Ok(())
     }));
@@ -299,14 +378,17 @@ pub fn test() -> Result<()> {
     }));
     steps.push(Step::run_or_skip(
         "documentation in headless Chromium",
-        || match chromium() {
-            Ok(chrome) => {
-                pytest(&browser_dir, &fmu, &[("TRILAYER_CHROMIUM", &chrome)]).map(|()| Ran::Done)
+        || {
+            Prefetch::wait(&prefetch.tools);
+            match chromium() {
+                Ok(chrome) => pytest(&browser_dir, &fmu, &[("TRILAYER_CHROMIUM", &chrome)])
+                    .map(|()| Ran::Done),
+                Err(why) => Ok(Ran::Skipped(why)),
             }
-            Err(why) => Ok(Ran::Skipped(why)),
         },
     ));
     steps.push(Step::run("pytest tests/fmpy", || {
+        Prefetch::wait(&prefetch.tools);
         libtbb().map_err(Error::Check)?;
         let names: Vec<&str> = prepared
             .borrow()
@@ -349,13 +431,15 @@ pub fn test() -> Result<()> {
             times.len() + skipped.len() + 1
         ));
         let t0 = Instant::now();
+        let cpu0 = children_cpu_seconds();
         let r = action();
         if let Ok(Ran::Skipped(why)) = &r {
             eprintln!("    skipped: {why}");
             skipped.push(format!("{name} skipped: {why}"));
             continue;
         }
-        times.push((name, t0.elapsed().as_secs_f64()));
+        let cpu = cpu0.zip(children_cpu_seconds()).map(|(a, b)| b - a);
+        times.push((name, t0.elapsed().as_secs_f64(), cpu));
         if let Err(e) = r {
             report(&times, &skipped);
             // the plain closing line CI reads: test steps, not individual tests
@@ -389,11 +473,16 @@ pub fn test() -> Result<()> {
     Ok(())
 }
 
-/// Print the wall time of every step run so far, and the skipped ones.
-fn report(times: &[(&str, f64)], skipped: &[String]) {
-    eprintln!("\nstep times:");
-    for (name, t) in times {
-        eprintln!("    {t:7.1} s  {name}");
+/// Print the wall time of every step run so far, and the skipped ones; beside it the CPU
+/// time (user + system) of the processes that ended during the step, a background install
+/// counted in the step that waited for it.
+fn report(times: &[(&str, f64, Option<f64>)], skipped: &[String]) {
+    eprintln!("\nstep times (wall, and CPU of the processes that ended in the step):");
+    for (name, t, cpu) in times {
+        match cpu {
+            Some(c) => eprintln!("    {t:7.1} s  {c:7.1} s CPU  {name}"),
+            None => eprintln!("    {t:7.1} s  {name}"),
+        }
     }
     for s in skipped {
         eprintln!("    skipped    {s}");

@@ -3,9 +3,14 @@
 //! `rlib` is built beside it), release profile, stripped, with the artifact found in
 //! cargo's own `--message-format=json` output.
 //!
-//! Every target builds in `target/platforms/` (its own directory, so that the packaging
-//! build never invalidates the rlib + cdylib build of `cargo test` in `target/release/`,
-//! and the std built by `-Zbuild-std` stays cached between runs).
+//! Every Rust target builds in its own cargo target directory,
+//! `target/platforms/cargo/<target>/` (apart from `target/release/`, so that the packaging
+//! build never invalidates the rlib + cdylib build of `cargo test`, and the std built by
+//! `-Zbuild-std` stays cached between runs). Apart from each other too: cargo locks the
+//! host directory of a target directory for the whole build, so two builds sharing one
+//! would run one after the other. [`build_all`] builds the targets two at a time: the
+//! release profile's single codegen unit and fat LTO keep one core busy for most of a
+//! build, so one build alone leaves the other core idle.
 //!
 //! darwin64 is two builds, x86_64 and arm64, each with its own minimum macOS
 //! (`MACOSX_DEPLOYMENT_TARGET`) and the install name `@rpath/TrilayerActuator.dylib` given
@@ -15,6 +20,8 @@
 use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
 use std::time::Instant;
 
 use super::toolchain::{self, Linker, Missing, StdSource, TargetToolchain};
@@ -33,12 +40,24 @@ pub struct Built {
     pub slices: Vec<PathBuf>,
     /// The toolchain of each Rust target, one line each.
     pub toolchains: Vec<String>,
+    /// Seconds its builds took, summed over its slices (other builds ran beside them).
     pub seconds: f64,
 }
 
-/// The cargo target directory of the per-platform builds.
+/// The directory of the per-platform builds: their cargo target directories, the
+/// libraries as they go into the FMU (`out/`), the C drivers and the Wine prefix.
 pub fn platforms_dir() -> PathBuf {
     target_dir().join("platforms")
+}
+
+/// The cargo target directory of one Rust target (see the module comment).
+pub fn cargo_target_dir(target: &str) -> PathBuf {
+    platforms_dir().join("cargo").join(target)
+}
+
+/// Where the build of one Rust target writes cargo's messages (printed when it is done).
+fn log_path(target: &str) -> PathBuf {
+    platforms_dir().join("logs").join(format!("{target}.log"))
 }
 
 /// The toolchains of `platform`, or everything that is missing for it.
@@ -117,7 +136,7 @@ fn cargo_command(t: &TargetToolchain) -> Command {
     ])
     .args(["--target", t.target])
     .arg("--target-dir")
-    .arg(platforms_dir())
+    .arg(cargo_target_dir(t.target))
     .arg("--message-format=json-render-diagnostics");
     // The release profile as Cargo.toml has it (fat LTO, one codegen unit), whatever the
     // environment says (`cargo fmu test` relaxes both for its test build), and stripped.
@@ -216,16 +235,52 @@ fn json_string_array(line: &str, key: &str) -> Option<Vec<String>> {
     }
 }
 
-/// Build one Rust target; the path of its cdylib.
-fn build_target(t: &TargetToolchain) -> Result<PathBuf> {
+/// One Rust target built: its cdylib, how long the build took, and what cargo printed
+/// (the command line first).
+struct TargetBuild {
+    library: Result<PathBuf>,
+    seconds: f64,
+    log: String,
+}
+
+/// Build one Rust target, cargo's diagnostics going to [`log_path`] rather than to the
+/// terminal (two builds run at once: their lines would interleave).
+fn build_target(t: &TargetToolchain) -> TargetBuild {
+    let started = Instant::now();
     let mut c = cargo_command(t);
-    eprintln!("    {}", t.describe());
-    eprintln!("    $ {}", describe(&c));
+    let head = format!("    {}\n    $ {}\n", t.describe(), describe(&c));
+    let library = run_logged(&mut c, &log_path(t.target)).and_then(|messages| {
+        cdylib_from_messages(&messages).ok_or_else(|| {
+            Error::Check(format!(
+                "cargo reported no cdylib of trilayer_fmu for {} (its JSON messages name none)",
+                t.target
+            ))
+        })
+    });
+    let log = std::fs::read_to_string(log_path(t.target)).unwrap_or_default();
+    TargetBuild {
+        library,
+        seconds: started.elapsed().as_secs_f64(),
+        log: format!("{head}{log}"),
+    }
+}
+
+/// Run `c` with stderr to `log`; its stdout (cargo's JSON messages).
+fn run_logged(c: &mut Command, log: &Path) -> Result<String> {
+    let io = |source| Error::Io {
+        path: log.to_path_buf(),
+        source,
+    };
+    if let Some(dir) = log.parent() {
+        std::fs::create_dir_all(dir).map_err(io)?;
+    }
+    let file = std::fs::File::create(log).map_err(io)?;
     let mut child = c
         .stdout(Stdio::piped())
+        .stderr(file)
         .spawn()
         .map_err(|e| Error::Command {
-            what: describe(&c),
+            what: describe(c),
             detail: format!("could not start: {e}"),
         })?;
     let mut messages = String::new();
@@ -236,21 +291,20 @@ fn build_target(t: &TargetToolchain) -> Result<PathBuf> {
         }
     }
     let status = child.wait().map_err(|e| Error::Command {
-        what: describe(&c),
+        what: describe(c),
         detail: e.to_string(),
     })?;
     if !status.success() {
         return Err(Error::Command {
-            what: describe(&c),
-            detail: format!("exit status {}", crate::process::code(status)),
+            what: describe(c),
+            detail: format!(
+                "exit status {} (cargo's output is above and in {})",
+                crate::process::code(status),
+                log.display()
+            ),
         });
     }
-    cdylib_from_messages(&messages).ok_or_else(|| {
-        Error::Check(format!(
-            "cargo reported no cdylib of trilayer_fmu for {} (its JSON messages name none)",
-            t.target
-        ))
-    })
+    Ok(messages)
 }
 
 fn copy(from: &Path, to: &Path) -> Result<()> {
@@ -268,19 +322,91 @@ fn copy(from: &Path, to: &Path) -> Result<()> {
         })
 }
 
+/// How many Rust targets [`build_all`] builds at once: one per core, at most two (each
+/// cargo runs its own jobs on every core as well; more would only share the same cores).
+fn lanes(targets: usize) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, usize::from);
+    cores.clamp(1, 2).min(targets.max(1))
+}
+
 /// Build `platform` with `toolchains` (from [`toolchains`]).
 pub fn build(platform: Platform, toolchains: &[TargetToolchain]) -> Result<Built> {
-    let started = Instant::now();
+    build_all(&[(platform, toolchains.to_vec())]).map(|mut b| b.remove(0))
+}
+
+/// Build every platform of `platforms` (each with its toolchains, from [`toolchains`]),
+/// [`lanes`] Rust targets at a time, those that build std from source first (the longest);
+/// cargo's output of each target is printed when it is done. The first error, after every
+/// build has ended.
+pub fn build_all(platforms: &[(Platform, Vec<TargetToolchain>)]) -> Result<Vec<Built>> {
+    let mut tasks: Vec<(usize, usize, &TargetToolchain)> = Vec::new();
+    for (i, (_, toolchains)) in platforms.iter().enumerate() {
+        for (j, t) in toolchains.iter().enumerate() {
+            tasks.push((i, j, t));
+        }
+    }
+    // Stable: the platforms' order within each kind.
+    tasks.sort_by_key(|&(_, _, t)| t.std != StdSource::BuildStd);
+    let lanes = lanes(tasks.len());
+    if lanes > 1 {
+        eprintln!(
+            "    building {} Rust targets, {lanes} at a time (each one's output when it is done)",
+            tasks.len()
+        );
+    }
+    let next = AtomicUsize::new(0);
+    let done: Mutex<Vec<Option<TargetBuild>>> =
+        Mutex::new((0..tasks.len()).map(|_| None).collect());
+    std::thread::scope(|s| {
+        for _ in 0..lanes {
+            s.spawn(|| loop {
+                let k = next.fetch_add(1, Ordering::SeqCst);
+                let Some(&(_, _, t)) = tasks.get(k) else {
+                    break;
+                };
+                let b = build_target(t);
+                let mut done = done.lock().unwrap_or_else(|p| p.into_inner());
+                eprint!("{}", b.log);
+                match &b.library {
+                    Ok(lib) => eprintln!("    built {} in {:.1} s", lib.display(), b.seconds),
+                    Err(e) => eprintln!("    {} failed after {:.1} s: {e}", t.target, b.seconds),
+                }
+                done[k] = Some(b);
+            });
+        }
+    });
+    let done = done.into_inner().unwrap_or_else(|p| p.into_inner());
+    let mut slices: Vec<Vec<Option<(PathBuf, f64)>>> = platforms
+        .iter()
+        .map(|(_, t)| t.iter().map(|_| None).collect())
+        .collect();
+    for (&(i, j, _), b) in tasks.iter().zip(done) {
+        let b = b.ok_or_else(|| Error::Check("a platform build did not finish".into()))?;
+        slices[i][j] = Some((b.library?, b.seconds));
+    }
+    platforms
+        .iter()
+        .zip(slices)
+        .map(|((p, toolchains), slices)| {
+            let slices: Vec<(PathBuf, f64)> = slices.into_iter().flatten().collect();
+            finish(*p, toolchains, slices)
+        })
+        .collect()
+}
+
+/// The library of `platform` from its built slices: the darwin64 slices merged by
+/// llvm-lipo, otherwise the one library copied to `out/`.
+fn finish(
+    platform: Platform,
+    toolchains: &[TargetToolchain],
+    built: Vec<(PathBuf, f64)>,
+) -> Result<Built> {
     let out = platforms_dir()
         .join("out")
         .join(platform.name())
         .join(platform.library_name());
-    let mut slices = Vec::new();
-    for t in toolchains {
-        let lib = build_target(t)?;
-        eprintln!("    built {}", lib.display());
-        slices.push(lib);
-    }
+    let seconds = built.iter().map(|(_, s)| s).sum();
+    let mut slices: Vec<PathBuf> = built.into_iter().map(|(lib, _)| lib).collect();
     if platform == Platform::Darwin64 {
         let lipo = toolchain::find_llvm_tool("llvm-lipo")
             .ok_or_else(|| Error::Check("llvm-lipo not found (apt-get install llvm)".into()))?;
@@ -304,7 +430,7 @@ pub fn build(platform: Platform, toolchains: &[TargetToolchain]) -> Result<Built
         library: out,
         slices,
         toolchains: toolchains.iter().map(TargetToolchain::describe).collect(),
-        seconds: started.elapsed().as_secs_f64(),
+        seconds,
     })
 }
 

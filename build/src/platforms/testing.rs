@@ -87,27 +87,42 @@ fn ci() -> bool {
     std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
 }
 
-/// Find (or install) what every platform needs.
-pub fn prepare() -> Result<Prepared> {
-    let mut out = Prepared::default();
+/// Is something missing for a platform that [`install_missing`] would install (we are
+/// root)?
+pub fn can_install_missing() -> bool {
+    is_root() && Platform::ALL.into_iter().any(|p| missing(p).is_some())
+}
+
+/// As root, install what any platform is missing (scripts/install-cross.sh); the seconds
+/// it took (0 when nothing was missing or we are not root).
+pub fn install_missing() -> Result<f64> {
     let absent: Vec<(Platform, String)> = Platform::ALL
         .into_iter()
         .filter_map(|p| missing(p).map(|m| (p, m)))
         .collect();
-    if !absent.is_empty() && is_root() {
-        for (p, why) in &absent {
-            eprintln!("    {p}: {why}");
-        }
-        banner(&format!(
-            "installing the cross toolchains: bash {INSTALL_SCRIPT}"
-        ));
-        let t0 = Instant::now();
-        run(Command::new("bash")
-            .current_dir(crate::repo_root())
-            .arg(INSTALL_SCRIPT)
-            .env("CROSS_VENV", toolchain::cross_venv()))?;
-        out.install_seconds = t0.elapsed().as_secs_f64();
+    if absent.is_empty() || !is_root() {
+        return Ok(0.0);
     }
+    for (p, why) in &absent {
+        eprintln!("    {p}: {why}");
+    }
+    banner(&format!(
+        "installing the cross toolchains: bash {INSTALL_SCRIPT}"
+    ));
+    let t0 = Instant::now();
+    run(Command::new("bash")
+        .current_dir(crate::repo_root())
+        .arg(INSTALL_SCRIPT)
+        .env("CROSS_VENV", toolchain::cross_venv()))?;
+    Ok(t0.elapsed().as_secs_f64())
+}
+
+/// Find (or install) what every platform needs.
+pub fn prepare() -> Result<Prepared> {
+    let mut out = Prepared {
+        install_seconds: install_missing()?,
+        ..Prepared::default()
+    };
     for p in Platform::ALL {
         match missing(p) {
             None => out.platforms.push(p),
@@ -225,7 +240,7 @@ pub fn wine_cargo_test() -> Result<()> {
             target,
         ])
         .arg("--target-dir")
-        .arg(platforms_dir())
+        .arg(build::cargo_target_dir(target))
         .env("CARGO_PROFILE_RELEASE_LTO", "false")
         .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "16")
         .env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUNNER", "wine")
