@@ -59,9 +59,17 @@ pub const PYTHON_DIRS: &[&str] = &[
 
 fn pytest(dir: &Path, fmu: &Path, env: &[(&str, &Path)]) -> Result<()> {
     let mut c = venv::python();
-    c.args(["-m", "pytest", "-ra", "-p", "no:cacheprovider"])
-        .arg(dir)
-        .env("TRILAYER_FMU", fmu);
+    // --durations: the slowest tests, so that a CI log shows where pytest's time goes.
+    c.args([
+        "-m",
+        "pytest",
+        "-ra",
+        "-p",
+        "no:cacheprovider",
+        "--durations=12",
+    ])
+    .arg(dir)
+    .env("TRILAYER_FMU", fmu);
     for (k, v) in env {
         c.env(k, v);
     }
