@@ -23,12 +23,18 @@
 //! 11. the C drivers (tests/c_driver, FMI 2.0 and FMI 3.0) on linux64, win64 under Wine and
 //!     aarch64-linux under qemu-user, outputs compared bit for bit across platforms and
 //!     across the two FMI versions
-//! 12. `cargo test` built for Windows, run under Wine
+//! 12. `cargo test` built for Windows, run under Wine (built in the background, at low
+//!     priority, from the start of step 10 on)
 //! 13. documentation/index.html rendered in headless Chromium (tests/browser/)
 //! 14. pytest tests/fmpy: FMPy (both FMUs), fmutool -check and ecospy (both FMUs), the
 //!     compliance-checker loop, libcosimpy, the independent
 //!     reference model, the README's Python blocks, the paper examples in `--quick` mode and a
 //!     four-run sweep on a two-worker Dask LocalCluster
+//!
+//! Before step 1 the installs that download start in the background (`cargo fmu venv`,
+//! and as root `cargo fmu install-tools` when something is missing): steps 7, 9, 13 and 14
+//! wait for them. A step's time is its wall time and the CPU time of the processes that
+//! ended in it.
 //!
 //! A new step is one `steps.push(Step::run(...))` (or `Step::skip(...)`) in [`test()`].
 
@@ -290,6 +296,8 @@ pub fn test() -> Result<()> {
     let has = |tool: &str| available("cargo", &[tool, "--version"]);
     let prepared = RefCell::new(testing::Prepared::default());
     let prefetch = Prefetch::start();
+    // `cargo test --no-run` for Windows, started by the package step (testing.rs).
+    let wine_build = RefCell::new(None);
     let mut steps: Vec<Step> = Vec::new();
 
     steps.push(if has("fmt") {
@@ -370,6 +378,11 @@ pub fn test() -> Result<()> {
         Ok(())
     }));
     steps.push(Step::run("package", || {
+        if prepared.borrow().platforms.contains(&Platform::Win64) {
+            *wine_build.borrow_mut() = testing::spawn_wine_test_build()
+                .map_err(|e| eprintln!("    the Wine tests' build did not start: {e}"))
+                .ok();
+        }
         package::package_platforms(&prepared.borrow().packaged_platforms()).map(|_| ())
     }));
     steps.push(Step::run("C driver on every platform", || {
@@ -377,6 +390,7 @@ pub fn test() -> Result<()> {
     }));
     steps.push(Step::run_or_skip("cargo test under Wine", || {
         if prepared.borrow().platforms.contains(&Platform::Win64) {
+            Prefetch::wait(&wine_build);
             testing::wine_cargo_test().map(|()| Ran::Done)
         } else {
             Ok(Ran::Skipped(

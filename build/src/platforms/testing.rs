@@ -14,7 +14,7 @@ use std::time::Instant;
 use super::build::{self, platforms_dir, Built};
 use super::toolchain::{self, StdSource, INSTALL_SCRIPT};
 use super::{driver, inspect, wine, Platform};
-use crate::process::{banner, run};
+use crate::process::{banner, run, Background};
 use crate::{Error, Result};
 
 /// Which platforms this run builds and tests, and which it skips (with why).
@@ -224,6 +224,40 @@ pub fn run_drivers(prepared: &Prepared) -> Result<()> {
 /// logger is the C-variadic function of testkit/src/logger.c, compiled by mingw-w64 for this
 /// target; the exports check (tests/fmi/exports.rs) gets the packaged DLL.
 pub fn wine_cargo_test() -> Result<()> {
+    let mut c = wine_test_command(&["--lib", "--tests"])?;
+    wine::prepare(&mut c)?;
+    run(&mut c)
+}
+
+/// Build the test executables of [`wine_cargo_test`] (`cargo test --no-run`) in the
+/// background, at a lower priority (nice 10): it only takes the cycles the `package` step
+/// and the C drivers leave idle (the fat-LTO links and the Python validation run on one
+/// core). `wine_cargo_test` then finds them built. The target directory is the tests'
+/// own, so the background build never waits for the win64 package build's lock.
+pub fn spawn_wine_test_build() -> Result<Background> {
+    let c = wine_test_command(&["--lib", "--tests", "--no-run"])?;
+    let mut nice = Command::new("nice");
+    nice.args(["-n", "10"])
+        .arg(c.get_program())
+        .args(c.get_args());
+    if let Some(dir) = c.get_current_dir() {
+        nice.current_dir(dir);
+    }
+    for (k, v) in c.get_envs() {
+        match v {
+            Some(v) => nice.env(k, v),
+            None => nice.env_remove(k),
+        };
+    }
+    Background::spawn(
+        &mut nice,
+        platforms_dir().join("logs").join("wine-tests-build.log"),
+    )
+}
+
+/// `cargo test` of the FMU crate for x86_64-pc-windows-gnu with `args` (the runner is
+/// Wine; the Wine prefix is set up by [`wine::prepare`]).
+fn wine_test_command(args: &[&str]) -> Result<Command> {
     let target = "x86_64-pc-windows-gnu";
     let t = toolchain::find(target).map_err(|m| Error::Check(m.to_string()))?;
     let dll = platforms_dir()
@@ -240,7 +274,7 @@ pub fn wine_cargo_test() -> Result<()> {
             target,
         ])
         .arg("--target-dir")
-        .arg(build::cargo_target_dir(target))
+        .arg(platforms_dir().join("cargo").join("wine-tests"))
         .env("CARGO_PROFILE_RELEASE_LTO", "false")
         .env("CARGO_PROFILE_RELEASE_CODEGEN_UNITS", "16")
         .env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_RUNNER", "wine")
@@ -256,9 +290,8 @@ pub fn wine_cargo_test() -> Result<()> {
         c.env("CARGO_TARGET_X86_64_PC_WINDOWS_GNU_LINKER", gcc);
     }
     // Both the benches' and the examples' targets are left out: only the tests run.
-    c.args(["--lib", "--tests"]);
-    wine::prepare(&mut c)?;
-    run(&mut c)
+    c.args(args);
+    Ok(c)
 }
 
 /// `cargo fmu test-platforms [--no-wine-tests]`: the platform steps of `cargo fmu test`
