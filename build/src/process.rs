@@ -205,15 +205,20 @@ impl Background {
             return Ok(());
         };
         let waited = Instant::now();
+        let ended_before = matches!(child.try_wait(), Ok(Some(_)));
         let st = child.wait().map_err(|e| Error::Command {
             what: self.what.clone(),
             detail: format!("could not wait for it: {e}"),
         })?;
         banner(&format!(
-            "ran in the background: {} ({} s, of which waited for here: {} s)",
+            "ran in the background: {} (started {} s ago; {})",
             short(&self.what),
             seconds(self.started.elapsed()),
-            seconds(waited.elapsed())
+            if ended_before {
+                "it had ended before it was needed".to_string()
+            } else {
+                format!("waited {} s for it here", seconds(waited.elapsed()))
+            }
         ));
         eprintln!("    $ {}", self.what);
         let text = std::fs::read_to_string(&self.log).unwrap_or_default();
