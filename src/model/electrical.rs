@@ -39,7 +39,8 @@ pub struct Line {
     pub u: Vec<f64>,
     pub du_dq: Vec<f64>,
     pub d2u_dq2: Vec<f64>,
-    /// The laws at u_i (σ, E_P and E_P'; see `Laws::at_cell`).
+    /// The laws at u_i: σ, E_P and E_P' from `eval` (`Laws::at_cell`), dσ/du and d²E_P/du²
+    /// from `prepare_jacobian`.
     pub lv: Vec<LawValues>,
     /// Rail conductances G_i = 1/R_rail,i, and dG_i/du_i (by `prepare_jacobian`).
     pub g_rail: Vec<f64>,
@@ -344,13 +345,15 @@ impl Line {
 
     /// The structure behind `jacobian_qq`: with the node matrix A (tridiagonal), R the
     /// upper bidiagonal matrix of the right-hand sides (R_mm = g_s + di_m, R_{m−1,m} = −di_m)
-    /// and D = diag(du_m/dQ_m), J_QQ = g_s (A⁻¹R − I) D. Fills `dg_rail` and `di` at the
-    /// last `eval` (the σ slopes enter only here, once per Jacobian).
+    /// and D = diag(du_m/dQ_m), J_QQ = g_s (A⁻¹R − I) D. Fills `dg_rail`, `di` and the
+    /// Jacobian-only fields of `lv` (dσ/du, d²E_P/du²) at the last `eval`: they enter
+    /// only here, once per Jacobian.
     pub fn prepare_jacobian(&mut self, laws: &Laws) {
         let mut prev = self.u_in;
         for m in 0..self.n {
-            let lv = &self.lv[m];
-            let (dst, dsb, _) = laws.cell_jacobian(self.u[m]);
+            let lv = &mut self.lv[m];
+            let (dst, dsb, d2ep) = laws.cell_jacobian(self.u[m]);
+            (lv.dsigma_top, lv.dsigma_bot, lv.d2e_p) = (dst, dsb, d2ep);
             let rho = 1.0 / lv.sigma_top + 1.0 / lv.sigma_bot;
             let drho = -dst / (lv.sigma_top * lv.sigma_top) - dsb / (lv.sigma_bot * lv.sigma_bot);
             self.dg_rail[m] = -self.g_rail[m] * drho / rho;

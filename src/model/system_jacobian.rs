@@ -58,8 +58,7 @@ impl Actuator {
         let ks = self.ei_slope / self.seg;
         for i in 0..n {
             let (lv, du) = (&self.line.lv[i], self.line.du_dq[i]);
-            let d2e_p = self.laws.cell_jacobian(self.line.u[i]).2;
-            self.d2k[i] = ks * (d2e_p * du * du + lv.de_p * self.line.d2u_dq2[i]);
+            self.d2k[i] = ks * (lv.d2e_p * du * du + lv.de_p * self.line.d2u_dq2[i]);
         }
         let theta = &y[n..2 * n];
         if self.massless {
