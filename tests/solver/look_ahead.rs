@@ -5,46 +5,14 @@
 //! the integrator on the communication point; and on the trilayer model a run on a 0.01 s
 //! grid agrees with one long do_step per half period and with an rtol 1e-12 reference.
 
-use nalgebra::DMatrix;
 use trilayer_fmu::model::{Outputs, Params};
 use trilayer_fmu::simulation::Simulation;
-use trilayer_fmu::solver::{DenseSystem, IntegratorState, OdeSystem, Rodas4, Tolerances};
+use trilayer_fmu::solver::{IntegratorState, OdeSystem, Rodas4};
 use trilayer_fmu::variables::InputVar;
-
-fn tol(rtol: f64, atol: f64, dim: usize) -> Tolerances {
-    Tolerances {
-        rtol,
-        atol: vec![atol; dim],
-    }
-}
+use trilayer_testkit::ode::{oscillator, prothero_robinson, tolerances as tol};
 
 fn bits(y: &[f64]) -> Vec<u64> {
     y.iter().map(|v| v.to_bits()).collect()
-}
-
-/// y'' = −y (y = sin t, y' = cos t from (0, 1)).
-fn oscillator() -> impl OdeSystem {
-    DenseSystem::new(
-        2,
-        |_t: f64, y: &[f64], f: &mut [f64]| {
-            f[0] = y[1];
-            f[1] = -y[0];
-        },
-        |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| {
-            j[(0, 1)] = 1.0;
-            j[(1, 0)] = -1.0;
-        },
-    )
-}
-
-/// Prothero–Robinson, stiff: y' = λ(y − sin t) + cos t, y = sin t.
-fn prothero_robinson(lambda: f64) -> impl OdeSystem {
-    DenseSystem::with_time_derivative(
-        1,
-        move |t: f64, y: &[f64], f: &mut [f64]| f[0] = lambda * (y[0] - t.sin()) + t.cos(),
-        move |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = lambda,
-        move |t: f64, _y: &[f64], d: &mut [f64]| d[0] = -lambda * t.cos() - t.sin(),
-    )
 }
 
 use trilayer_testkit::ode::van_der_pol;

@@ -8,24 +8,7 @@ use std::rc::Rc;
 
 use nalgebra::DMatrix;
 use trilayer_fmu::solver::{DenseSystem, OdeSystem, Rodas4, Tolerances};
-
-fn tol(rtol: f64, atol: f64, dim: usize) -> Tolerances {
-    Tolerances {
-        rtol,
-        atol: vec![atol; dim],
-    }
-}
-
-/// Prothero–Robinson: y' = λ(y − sin t) + cos t, exact solution y = sin t. Non-autonomous,
-/// so it also checks the ∂f/∂t terms (γ_i) of the method.
-fn prothero_robinson(lambda: f64) -> impl OdeSystem {
-    DenseSystem::with_time_derivative(
-        1,
-        move |t: f64, y: &[f64], f: &mut [f64]| f[0] = lambda * (y[0] - t.sin()) + t.cos(),
-        move |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = lambda,
-        move |t: f64, _y: &[f64], d: &mut [f64]| d[0] = -lambda * t.cos() - t.sin(),
-    )
-}
+use trilayer_testkit::ode::{prothero_robinson, tolerances as tol};
 
 fn robertson() -> impl OdeSystem {
     DenseSystem::new(
