@@ -1,14 +1,19 @@
 //! The FMU's interface facts beside its variables ([`crate::variables`], which also holds
-//! each output's feed-through and initial-value dependencies): the model identifier and
-//! version, the Co-Simulation capabilities, and the default experiment with the drive that
-//! makes it one.
+//! each output's feed-through and initial-value dependencies, the GUID and the FMI 3.0
+//! `time`): the model identifier and version, the Co-Simulation capabilities, the default
+//! experiment with the drive that makes it one, the log categories, the instantiation token
+//! and the exported C functions of both FMI versions.
 //!
-//! Each fact is written here once. The FMI layer decides from [`CAPABILITIES`] what it
-//! refuses (`src/fmi2/capabilities.rs`); `fmu-build` renders everything into
-//! modelDescription.xml and examples/trilayer_sweep/default_experiment.json (the Python
-//! side reads that file); the benches and tests drive the model with [`DEFAULT_EXPERIMENT`].
+//! Each fact is written here once, and flows one way: the FMI layers (src/fmi/ and the two
+//! versions beside it) import from here, never the reverse. From [`CAPABILITIES`] both
+//! layers decide what they refuse (`src/fmi/capabilities.rs`); `fmu-build` renders
+//! everything into both modelDescription.xml files and
+//! examples/trilayer_sweep/default_experiment.json (the Python side reads that file); the
+//! benches and tests drive the model with [`DEFAULT_EXPERIMENT`].
 
 #![forbid(unsafe_code)]
+
+use crate::model::SquareWave;
 
 /// The FMI model identifier: the name of the shared library and of the .fmu.
 pub const MODEL_IDENTIFIER: &str = "TrilayerActuator";
@@ -27,28 +32,31 @@ pub const DESCRIPTION: &str = "Ultrathin PEDOT/NBR-PEO/PEDOT conducting-polymer 
 actuator (after Nguyen et al.): an RC transmission line coupled to a rigid-finite-element \
 beam. Voltage in; current, tip angle, beam shape and the energy budget out.";
 
-/// The `<CoSimulation>` capability flags (FMI 2.0 §4.3.1), under their FMI names.
+/// The `<CoSimulation>` capability flags (FMI 2.0 §4.3.1, FMI 3.0 §4.3), under their FMI
+/// names; a flag FMI 3.0 does not have (input interpolation, memory callbacks) is ignored
+/// there.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Capabilities {
-    /// fmi2DoStep accepts any step size (the adaptive integrator runs inside each step).
+    /// DoStep accepts any step size (the adaptive integrator runs inside each step).
     pub can_handle_variable_communication_step_size: bool,
-    /// fmi2SetRealInputDerivatives of order 1: the input ramps linearly over the next step.
+    /// SetRealInputDerivatives of order 1 (FMI 2.0): the input ramps linearly over the next
+    /// step.
     pub can_interpolate_inputs: bool,
-    /// Highest order fmi2GetRealOutputDerivatives answers (0: it refuses every call).
+    /// Highest order the output-derivative function answers (0: it refuses every call).
     pub max_output_derivative_order: u32,
-    /// fmi2GetFMUstate, fmi2SetFMUstate, fmi2FreeFMUstate.
+    /// Get, set and free an FMU state.
     pub can_get_and_set_fmu_state: bool,
-    /// fmi2SerializedFMUstateSize, fmi2SerializeFMUstate, fmi2DeSerializeFMUstate.
+    /// Serialize and deserialize an FMU state (and ask its size).
     pub can_serialize_fmu_state: bool,
-    /// The FMU never calls the importer's allocateMemory/freeMemory.
+    /// The FMU never calls the importer's allocateMemory/freeMemory (FMI 2.0).
     pub can_not_use_memory_management_functions: bool,
-    /// fmi2GetDirectionalDerivative.
+    /// GetDirectionalDerivative.
     pub provides_directional_derivative: bool,
 }
 
-/// What this FMU can do. The FMI layer refuses every call a `false` (or an order of 0)
+/// What this FMU can do. Both FMI layers refuse every call a `false` (or an order of 0)
 /// here stands for, naming the attribute; a `true` without an implementation behind it
-/// does not compile (`src/fmi2/capabilities.rs`).
+/// does not compile (`src/fmi/capabilities.rs`).
 pub const CAPABILITIES: Capabilities = Capabilities {
     can_handle_variable_communication_step_size: true,
     can_interpolate_inputs: true,
@@ -58,35 +66,6 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     can_not_use_memory_management_functions: true,
     provides_directional_derivative: false,
 };
-
-/// The square-wave drive of the input `U`: `+amplitude` in the first half period, then
-/// `-amplitude`, and so on.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SquareWave {
-    /// V.
-    pub amplitude: f64,
-    /// Hz.
-    pub frequency: f64,
-}
-
-impl SquareWave {
-    /// Half the period, s: the time between two switches.
-    pub fn half_period(&self) -> f64 {
-        0.5 / self.frequency
-    }
-
-    /// The value at `t` seconds after the start. At a switch (within 1e-9 half periods) it
-    /// is the value after the switch, whatever the last bits of `t` are: `k·h` on a
-    /// communication grid lands on either side of `5.0`.
-    pub fn at(&self, t: f64) -> f64 {
-        let phase = (t / self.half_period() + 1e-9).floor() as i64;
-        if phase.rem_euclid(2) == 0 {
-            self.amplitude
-        } else {
-            -self.amplitude
-        }
-    }
-}
 
 /// `<DefaultExperiment>` plus the drive that makes it an experiment (the tip force is 0).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -123,26 +102,211 @@ impl DefaultExperiment {
     }
 }
 
-// ---- The facts of the two C ABIs that the packager and importers need -----------------
-// The FMI layers themselves are private: an importer reaches them through the exported C
-// symbols only.
+// ---- The facts of the two C ABIs ----------------------------------------------------------
+// The FMI layers (src/fmi/, src/fmi2/, src/fmi3/) are private and import these; an importer
+// reaches them through the exported C symbols only.
 
-/// The `<LogCategories>`: `(name, description)` in declaration order (both FMI versions).
-pub use crate::fmi2::categories::LOG_CATEGORIES;
-/// The 34 C functions of an FMI 2.0 Co-Simulation FMU, all exported by this library.
-pub use crate::fmi2::types::FMI2_CS_FUNCTION_NAMES;
-/// The FMI 3.0 value reference of the independent variable `time` (after the table's last).
-pub use crate::fmi3::dispatch::time_value_reference;
-/// The FMI 3.0 type name (`Float64`, `Int32`, `Boolean`) of a variable type.
-pub use crate::fmi3::dispatch::type_name as fmi3_type_name;
-/// The FMI 3.0 `instantiationToken` (the FMI 2.0 GUID, [`crate::variables::guid`]).
-pub use crate::fmi3::instance::instantiation_token;
-/// The FMI 3.0 Co-Simulation call-order table this FMU enforces: a call is accepted in a
-/// state if and only if [`Fmi3Call::allowed_in`] says so; otherwise it is refused with
-/// fmi3Error (illegal call sequence).
-pub use crate::fmi3::state_machine::{Call as Fmi3Call, MachineState as Fmi3State};
-/// The 75 C functions of fmi3Functions.h, all exported by this library.
-pub use crate::fmi3::types::FMI3_FUNCTION_NAMES;
+/// The FMI 3.0 `instantiationToken`: the GUID of the FMI 2.0 FMU ([`crate::variables::guid`]),
+/// which changes with every change of a variable, a unit or the crate version.
+pub fn instantiation_token() -> &'static str {
+    crate::variables::guid()
+}
+
+/// The first eight bytes of a serialized FMU state of each FMU this library is, by FMI
+/// version: a state of one is refused by the other by name.
+pub const FMU_STATE_MAGICS: [(&str, [u8; 8]); 2] =
+    [("FMI 2.0", *b"TRILAYST"), ("FMI 3.0", *b"TRILAY3S")];
+
+/// A log category of the FMU, in both FMI versions. The discriminant is the index into
+/// [`LOG_CATEGORIES`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LogCategory {
+    /// Messages that come with a Warning status (material laws beyond their fitted range).
+    StatusWarning = 0,
+    /// Messages that come with a Discard status (a communication step the solver could not finish).
+    StatusDiscard = 1,
+    /// Messages that come with an Error status (illegal call, bad argument, invalid parameter).
+    StatusError = 2,
+    /// Messages that come with a Fatal status (an internal failure caught at the C boundary).
+    StatusFatal = 3,
+    /// Solver statistics per communication step (debug; only with logging on).
+    Solver = 4,
+}
+
+/// The `<LogCategories>`: `(name, description)` of every [`LogCategory`], in declaration
+/// order; the same list in both FMI versions' modelDescription.xml.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    (
+        "logStatusWarning",
+        "Warnings: a material law evaluated beyond its characterized range (once per law and run)",
+    ),
+    (
+        "logStatusDiscard",
+        "Communication steps the solver could not complete (status Discard), with the last successful time",
+    ),
+    (
+        "logStatusError",
+        "Errors: illegal call sequences, bad arguments, invalid parameters (always logged)",
+    ),
+    (
+        "logStatusFatal",
+        "Fatal errors: internal failures caught at the C boundary (always logged)",
+    ),
+    ("logSolver", "Solver statistics per communication step"),
+];
+
+impl LogCategory {
+    /// Every category, in [`LOG_CATEGORIES`] order.
+    pub const ALL: [LogCategory; 5] = [
+        LogCategory::StatusWarning,
+        LogCategory::StatusDiscard,
+        LogCategory::StatusError,
+        LogCategory::StatusFatal,
+        LogCategory::Solver,
+    ];
+
+    /// The index into [`LOG_CATEGORIES`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// The `<Category name>`.
+    pub fn name(self) -> &'static str {
+        LOG_CATEGORIES[self.index()].0
+    }
+
+    /// The category of a `<Category name>`.
+    pub fn from_name(name: &str) -> Option<LogCategory> {
+        LogCategory::ALL.into_iter().find(|c| c.name() == name)
+    }
+
+    /// Errors and fatal errors are logged whatever the debug-logging settings say.
+    pub fn always_logged(self) -> bool {
+        matches!(self, LogCategory::StatusError | LogCategory::StatusFatal)
+    }
+}
+
+/// The C functions every FMI 2.0 Co-Simulation FMU exports (common functions, then
+/// Co-Simulation), in the order of `fmi2FunctionTypes.h`; this library exports every one,
+/// and the FMI 2.0 layer's call-order table has a row for each but fmi2FreeInstance. Their
+/// number is this list's length, written nowhere else.
+pub const FMI2_CS_FUNCTION_NAMES: &[&str] = &[
+    "fmi2GetTypesPlatform",
+    "fmi2GetVersion",
+    "fmi2SetDebugLogging",
+    "fmi2Instantiate",
+    "fmi2FreeInstance",
+    "fmi2SetupExperiment",
+    "fmi2EnterInitializationMode",
+    "fmi2ExitInitializationMode",
+    "fmi2Terminate",
+    "fmi2Reset",
+    "fmi2GetReal",
+    "fmi2GetInteger",
+    "fmi2GetBoolean",
+    "fmi2GetString",
+    "fmi2SetReal",
+    "fmi2SetInteger",
+    "fmi2SetBoolean",
+    "fmi2SetString",
+    "fmi2GetFMUstate",
+    "fmi2SetFMUstate",
+    "fmi2FreeFMUstate",
+    "fmi2SerializedFMUstateSize",
+    "fmi2SerializeFMUstate",
+    "fmi2DeSerializeFMUstate",
+    "fmi2GetDirectionalDerivative",
+    "fmi2SetRealInputDerivatives",
+    "fmi2GetRealOutputDerivatives",
+    "fmi2DoStep",
+    "fmi2CancelStep",
+    "fmi2GetStatus",
+    "fmi2GetRealStatus",
+    "fmi2GetIntegerStatus",
+    "fmi2GetBooleanStatus",
+    "fmi2GetStringStatus",
+];
+
+/// The C functions of `fmi3Functions.h`, in the header's order; this library exports every
+/// one, and the FMI 3.0 layer's call-order table has a row for each. Their number is this
+/// list's length, written nowhere else.
+pub const FMI3_FUNCTION_NAMES: &[&str] = &[
+    "fmi3GetVersion",
+    "fmi3SetDebugLogging",
+    "fmi3InstantiateModelExchange",
+    "fmi3InstantiateCoSimulation",
+    "fmi3InstantiateScheduledExecution",
+    "fmi3FreeInstance",
+    "fmi3EnterInitializationMode",
+    "fmi3ExitInitializationMode",
+    "fmi3EnterEventMode",
+    "fmi3Terminate",
+    "fmi3Reset",
+    "fmi3GetFloat32",
+    "fmi3GetFloat64",
+    "fmi3GetInt8",
+    "fmi3GetUInt8",
+    "fmi3GetInt16",
+    "fmi3GetUInt16",
+    "fmi3GetInt32",
+    "fmi3GetUInt32",
+    "fmi3GetInt64",
+    "fmi3GetUInt64",
+    "fmi3GetBoolean",
+    "fmi3GetString",
+    "fmi3GetBinary",
+    "fmi3GetClock",
+    "fmi3SetFloat32",
+    "fmi3SetFloat64",
+    "fmi3SetInt8",
+    "fmi3SetUInt8",
+    "fmi3SetInt16",
+    "fmi3SetUInt16",
+    "fmi3SetInt32",
+    "fmi3SetUInt32",
+    "fmi3SetInt64",
+    "fmi3SetUInt64",
+    "fmi3SetBoolean",
+    "fmi3SetString",
+    "fmi3SetBinary",
+    "fmi3SetClock",
+    "fmi3GetNumberOfVariableDependencies",
+    "fmi3GetVariableDependencies",
+    "fmi3GetFMUState",
+    "fmi3SetFMUState",
+    "fmi3FreeFMUState",
+    "fmi3SerializedFMUStateSize",
+    "fmi3SerializeFMUState",
+    "fmi3DeserializeFMUState",
+    "fmi3GetDirectionalDerivative",
+    "fmi3GetAdjointDerivative",
+    "fmi3EnterConfigurationMode",
+    "fmi3ExitConfigurationMode",
+    "fmi3GetIntervalDecimal",
+    "fmi3GetIntervalFraction",
+    "fmi3GetShiftDecimal",
+    "fmi3GetShiftFraction",
+    "fmi3SetIntervalDecimal",
+    "fmi3SetIntervalFraction",
+    "fmi3SetShiftDecimal",
+    "fmi3SetShiftFraction",
+    "fmi3EvaluateDiscreteStates",
+    "fmi3UpdateDiscreteStates",
+    "fmi3EnterContinuousTimeMode",
+    "fmi3CompletedIntegratorStep",
+    "fmi3SetTime",
+    "fmi3SetContinuousStates",
+    "fmi3GetContinuousStateDerivatives",
+    "fmi3GetEventIndicators",
+    "fmi3GetContinuousStates",
+    "fmi3GetNominalsOfContinuousStates",
+    "fmi3GetNumberOfEventIndicators",
+    "fmi3GetNumberOfContinuousStates",
+    "fmi3EnterStepMode",
+    "fmi3GetOutputDerivatives",
+    "fmi3DoStep",
+    "fmi3ActivateModelPartition",
+];
 
 #[cfg(test)]
 mod tests {
@@ -169,6 +333,16 @@ mod tests {
             -1.1,
             "before the start: the half period before"
         );
+    }
+
+    #[test]
+    fn categories_enum_and_table_agree() {
+        assert_eq!(LogCategory::ALL.len(), LOG_CATEGORIES.len());
+        for (k, c) in LogCategory::ALL.into_iter().enumerate() {
+            assert_eq!(c.index(), k);
+            assert_eq!(LogCategory::from_name(c.name()), Some(c));
+        }
+        assert_eq!(LogCategory::from_name("logNothing"), None);
     }
 
     #[test]

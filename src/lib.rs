@@ -32,6 +32,7 @@ pub mod simulation;
 pub mod solver;
 pub mod variables;
 
+mod fmi;
 mod fmi2;
 mod fmi3;
 

@@ -207,7 +207,7 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     let root: Attrs = vec![
         ("fmiVersion", "2.0".into()),
         ("modelName", MODEL_IDENTIFIER.into()),
-        ("guid", variables::guid()),
+        ("guid", variables::guid().into()),
         ("description", DESCRIPTION.into()),
         ("author", AUTHOR.into()),
         ("version", VERSION.into()),

@@ -19,8 +19,8 @@
 use quick_xml::events::{BytesDecl, Event};
 use quick_xml::Writer;
 use trilayer_fmu::interface::instantiation_token;
-use trilayer_fmu::interface::{fmi3_type_name as type_name, time_value_reference};
 use trilayer_fmu::interface::{AUTHOR, CAPABILITIES, DESCRIPTION, MODEL_IDENTIFIER, VERSION};
+use trilayer_fmu::variables::time_value_reference;
 use trilayer_fmu::variables::{self, Causality, Initial, Slot, Start, VarType, Variable};
 
 use crate::model_description::{
@@ -78,7 +78,7 @@ fn write_variables(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Resul
     ];
     empty(w, "Float64", &time)?;
     for v in vars {
-        empty(w, type_name(v.ty), &variable_attrs(v))?;
+        empty(w, v.ty.fmi3_name(), &variable_attrs(v))?;
     }
     Ok(())
 }
@@ -137,7 +137,7 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     let root: Attrs = vec![
         ("fmiVersion", "3.0".into()),
         ("modelName", MODEL_IDENTIFIER.into()),
-        ("instantiationToken", instantiation_token()),
+        ("instantiationToken", instantiation_token().into()),
         ("description", DESCRIPTION.into()),
         ("author", AUTHOR.into()),
         ("version", VERSION.into()),
@@ -195,7 +195,7 @@ mod tests {
         for v in vars {
             let needle = format!(
                 "<{} name=\"{}\" valueReference=\"{}\"",
-                type_name(v.ty),
+                v.ty.fmi3_name(),
                 v.name,
                 v.vr
             );

@@ -1,7 +1,9 @@
-//! The 34 exported functions of FMI 2.0 (common + Co-Simulation). Each body converts the
-//! C arguments with the helpers of `boundary.rs` and hands off to safe code in
-//! `instance.rs` / `dispatch.rs`, inside the panic boundary. Every export is checked
-//! against its `fmi2XxxTYPE` of `types.rs` at compile time (bottom of this file).
+//! The exported functions of FMI 2.0 (common + Co-Simulation, every one of
+//! `crate::interface::FMI2_CS_FUNCTION_NAMES`). Each body converts the C arguments with
+//! the neutral helpers (`src/fmi/args.rs`) and hands off to safe code (the neutral
+//! instance and get/set rules, `instance.rs`, `dispatch.rs`) inside the guard of
+//! `boundary.rs`. Every export is checked against its `fmi2XxxTYPE` of `types.rs` at
+//! compile time (bottom of this file).
 //!
 //! Common safety contract of every function taking `c: fmi2Component`: `c` is NULL or a
 //! value returned by `fmi2Instantiate` of this library and not yet freed, and is not used
@@ -13,17 +15,19 @@
 use std::ffi::c_char;
 use std::ptr::null_mut;
 
-use super::boundary::{
-    free_component, guarded, guarded_instantiate, guarded_unchecked, into_component, out_ref,
-    slice, slice_mut, text,
-};
-use super::capabilities;
-use super::categories::Category;
+use crate::fmi::args::{category_names, out_ref, slice, slice_mut, text};
+use crate::fmi::capabilities::{self, Capability};
+use crate::fmi::guard::{free_instance, guarded_instantiate, into_handle};
+use crate::fmi::logging::{Category, Log};
+use crate::fmi::status::Status;
+
+use super::boundary::{guarded, guarded_unchecked};
 use super::instance::Instance;
 use super::logger::Logger;
 use super::state_machine::Call;
-use super::types::fmi2Status::{self, *};
+use super::types::fmi2Status;
 use super::types::*;
+use super::Fmi2;
 
 // ---- no instance -----------------------------------------------------------------------
 
@@ -68,11 +72,12 @@ pub unsafe extern "C" fn fmi2Instantiate(
     // SAFETY: non-null and aligned; points to the importer's callbacks (contract). A
     // plain copy of five pointers: nothing here can panic.
     let callbacks = unsafe { *functions };
-    guarded_instantiate(&callbacks, || {
-        let on = loggingOn != fmi2False;
+    let on = loggingOn != fmi2False;
+    let panic_logger = || Logger::new(&callbacks, "", true);
+    guarded_instantiate(panic_logger, "fmi2Instantiate", || {
         let fail = |logger: Logger, text: &str| {
             logger.log(
-                fmi2Error,
+                Status::Error,
                 Category::StatusError,
                 &format!("fmi2Instantiate: {text}"),
             );
@@ -89,7 +94,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
             Err(e) => return fail(Logger::new(&callbacks, name, on), &e.message),
         };
         match Instance::instantiate(name, fmuType, guid, &callbacks, on) {
-            Ok(instance) => into_component(instance),
+            Ok(instance) => into_handle(instance),
             Err((logger, message)) => fail(logger, &message),
         }
     })
@@ -102,7 +107,7 @@ pub unsafe extern "C" fn fmi2Instantiate(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
     // SAFETY: common contract.
-    unsafe { free_component(c) }
+    unsafe { free_instance::<Fmi2>(c) }
 }
 
 // ---- life cycle -------------------------------------------------------------------------
@@ -119,11 +124,7 @@ pub unsafe extern "C" fn fmi2SetDebugLogging(
     // SAFETY: common contract; pointers are checked by the helpers.
     unsafe {
         guarded(c, Call::SetDebugLogging, |i| {
-            let ptrs = slice(categories, nCategories, "categories[]")?;
-            let names = ptrs
-                .iter()
-                .map(|&p| text(p, "categories[k]"))
-                .collect::<Result<Vec<_>, _>>()?;
+            let names = category_names(categories, nCategories)?;
             i.set_debug_logging(loggingOn != fmi2False, &names)
         })
     }
@@ -312,7 +313,7 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     // SAFETY: common contract; no other argument is read.
     unsafe {
         guarded(c, Call::GetDirectionalDerivative, |_| {
-            capabilities::directional_derivative()
+            capabilities::refuse::<Fmi2>(Capability::DirectionalDerivative)
         })
     }
 }
@@ -336,7 +337,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     // SAFETY: common contract; the helpers check NULL against nvr.
     unsafe {
         guarded(c, Call::SetRealInputDerivatives, |i| {
-            capabilities::input_derivatives()?;
+            capabilities::require::<Fmi2>(Capability::InputDerivatives)?;
             let vr = slice(vr, nvr, "vr[]")?;
             let order = slice(order, nvr, "order[]")?;
             let value = slice(value, nvr, "value[]")?;
@@ -360,7 +361,7 @@ pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
     // SAFETY: common contract; no other argument is read.
     unsafe {
         guarded(c, Call::GetRealOutputDerivatives, |_| {
-            capabilities::output_derivatives()
+            capabilities::refuse::<Fmi2>(Capability::OutputDerivatives)
         })
     }
 }
@@ -413,14 +414,20 @@ macro_rules! get_status {
                     let out = out_ref(value, "value")?;
                     let v = i.$method(s)?;
                     *out = $conv(v);
-                    Ok(fmi2OK)
+                    Ok(Status::Ok)
                 })
             }
         }
     };
 }
 
-get_status!(fmi2GetStatus, GetStatus, get_status, fmi2Status, |v| v);
+get_status!(
+    fmi2GetStatus,
+    GetStatus,
+    get_status,
+    fmi2Status,
+    fmi2Status::from
+);
 get_status!(
     fmi2GetRealStatus,
     GetRealStatus,

@@ -1,17 +1,11 @@
 //! The six FMU-state exports of FMI 2.0 (get/set/free, serialize/deserialize), split
 //! from `exports.rs` for length; same conventions and the same common safety contract
-//! (see there). The FMI 2 identity of the byte format
-//! is in `fmu_state.rs`, the format itself in src/simulation/state_codec.rs.
+//! (see there). Each body hands its pointers to the neutral FMU-state envelope
+//! (`src/fmi/fmu_state.rs`), which checks the capability, the handles and the bytes.
 #![allow(non_snake_case)]
 
-use super::boundary::{
-    fmu_state, free_fmu_state, guarded, into_fmu_state, out_ref, slice, slice_mut,
-};
-use super::capabilities;
-use super::fmu_state::{deserialize, serialize};
-use super::instance::Failure;
+use super::boundary::guarded;
 use super::state_machine::Call;
-use super::types::fmi2Status::{self, *};
 use super::types::*;
 
 // ---- FMU state ----------------------------------------------------------------------------
@@ -27,18 +21,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(c, Call::GetFMUstate, |i| {
-            capabilities::fmu_state()?;
-            let out = out_ref(FMUstate, "FMUstate")?;
-            if out.is_null() {
-                *out = into_fmu_state(i.fmu_state());
-            } else {
-                fmu_state(*out, "*FMUstate")?.value = i.fmu_state();
-            }
-            Ok(fmi2OK)
-        })
-    }
+    unsafe { guarded(c, Call::GetFMUstate, |i| i.get_fmu_state(FMUstate)) }
 }
 
 /// Restores a state saved by any instance of this FMU (it carries its parameters).
@@ -48,13 +31,7 @@ pub unsafe extern "C" fn fmi2GetFMUstate(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetFMUstate(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(c, Call::SetFMUstate, |i| {
-            capabilities::fmu_state()?;
-            let h = fmu_state(FMUstate, "FMUstate")?;
-            i.set_fmu_state(&h.value)
-        })
-    }
+    unsafe { guarded(c, Call::SetFMUstate, |i| i.set_fmu_state(FMUstate)) }
 }
 
 /// Frees `*FMUstate` and sets it to NULL; `*FMUstate == NULL` is a no-op.
@@ -67,13 +44,7 @@ pub unsafe extern "C" fn fmi2FreeFMUstate(
     FMUstate: *mut fmi2FMUstate,
 ) -> fmi2Status {
     // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(c, Call::FreeFMUstate, |_| {
-            capabilities::fmu_state()?;
-            free_fmu_state(out_ref(FMUstate, "FMUstate")?)?;
-            Ok(fmi2OK)
-        })
-    }
+    unsafe { guarded(c, Call::FreeFMUstate, |i| i.free_fmu_state(FMUstate)) }
 }
 
 /// # Safety
@@ -86,12 +57,8 @@ pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
 ) -> fmi2Status {
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
-        guarded(c, Call::SerializedFMUstateSize, |_| {
-            capabilities::serialization()?;
-            let h = fmu_state(FMUstate, "FMUstate")?;
-            let out = out_ref(size, "size")?;
-            *out = serialize(&h.value).len();
-            Ok(fmi2OK)
+        guarded(c, Call::SerializedFMUstateSize, |i| {
+            i.serialized_fmu_state_size(FMUstate, size)
         })
     }
 }
@@ -110,19 +77,8 @@ pub unsafe extern "C" fn fmi2SerializeFMUstate(
 ) -> fmi2Status {
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
-        guarded(c, Call::SerializeFMUstate, |_| {
-            capabilities::serialization()?;
-            let h = fmu_state(FMUstate, "FMUstate")?;
-            let bytes = serialize(&h.value);
-            if size < bytes.len() {
-                return Err(Failure::error(format!(
-                    "size {size} is smaller than the serialized state ({} bytes, see fmi2SerializedFMUstateSize)",
-                    bytes.len()
-                )));
-            }
-            let out = slice_mut(serializedState as *mut u8, size, "serializedState[]")?;
-            out[..bytes.len()].copy_from_slice(&bytes);
-            Ok(fmi2OK)
+        guarded(c, Call::SerializeFMUstate, |i| {
+            i.serialize_fmu_state(FMUstate, serializedState.cast(), size)
         })
     }
 }
@@ -143,18 +99,8 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 ) -> fmi2Status {
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
-        guarded(c, Call::DeSerializeFMUstate, |_| {
-            capabilities::serialization()?;
-            let bytes = slice(serializedState as *const u8, size, "serializedState[]")?;
-            let out = out_ref(FMUstate, "FMUstate")?;
-            let state = deserialize(bytes)
-                .map_err(|e| Failure::error(format!("serialized state refused: {e}")))?;
-            if out.is_null() {
-                *out = into_fmu_state(state);
-            } else {
-                fmu_state(*out, "*FMUstate")?.value = state;
-            }
-            Ok(fmi2OK)
+        guarded(c, Call::DeSerializeFMUstate, |i| {
+            i.deserialize_fmu_state(serializedState.cast(), size, FMUstate)
         })
     }
 }

@@ -1,69 +1,21 @@
-//! One FMU instance, in safe Rust: life cycle, experiment set-up, initialization,
-//! `fmi2DoStep`, status queries and the in-memory FMU state. The variable get/set
-//! dispatch is in `dispatch.rs`, the FMU-state format's FMI 2 identity in `fmu_state.rs`.
-//!
-//! An instance is what is FMI's — the logger, the call-order state and the name (in the
-//! logger) — around one [`Simulation`], the core that owns parameters, experiment,
-//! inputs and numerics and every rule about them (src/simulation/). Nothing is global,
-//! so any number of instances run side by side, on any threads.
-//!
-//! In `instantiated` and `initializationMode` parameters may still change, and a getter
-//! of an output or a calculated parameter builds the numerics on demand;
-//! `fmi2ExitInitializationMode` builds them for good, so an invalid parameter is
-//! reported there (fmi2Error naming the parameter).
+//! What an FMI 2.0 instance does beyond the neutral core's life cycle
+//! (`src/fmi/instance.rs`): fmi2Instantiate's checks, the status queries of
+//! `fmi2StatusKind`, and fmi2CancelStep. The instance itself is the neutral
+//! `Instance<Fmi2>`: the FMI 2.0 logger, the call-order state and the core.
 
-use crate::simulation::{SimError, Simulation};
+#![forbid(unsafe_code)]
 
-use super::categories::Category;
-use super::fmu_state::Saved;
+use crate::fmi::status::{Failure, FmiResult, Status};
+
 use super::logger::Logger;
-use super::state_machine::MachineState;
-use super::types::fmi2Status::{self, *};
 use super::types::{
     fmi2CallbackFunctions, fmi2CoSimulation, fmi2DoStepStatus, fmi2LastSuccessfulTime,
     fmi2ModelExchange, fmi2PendingStatus, fmi2StatusKind, fmi2Terminated, fmi2Type,
 };
+use super::Fmi2;
 
-/// A call that did not succeed: the status to return and the text to log.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Failure {
-    pub status: fmi2Status,
-    pub message: String,
-}
-
-impl Failure {
-    pub fn error(message: impl Into<String>) -> Failure {
-        Failure {
-            status: fmi2Error,
-            message: message.into(),
-        }
-    }
-}
-
-/// `Ok` is fmi2OK or fmi2Warning (the warning already logged); `Err` is logged by the
-/// boundary, prefixed with the function name.
-pub type FmiResult<T = fmi2Status> = Result<T, Failure>;
-
-/// A [`SimError`] as an FMI failure: solver trouble is a Discard, the rest an Error.
-pub fn sim_failure(e: SimError) -> Failure {
-    let status = match e {
-        SimError::Solver { .. } => fmi2Discard,
-        _ => fmi2Error,
-    };
-    Failure {
-        status,
-        message: e.to_string(),
-    }
-}
-
-pub struct Instance {
-    pub logger: Logger,
-    /// Name of the FMI function being executed, for messages logged from inside it.
-    pub call: &'static str,
-    /// Where the instance is in the FMI 2.0 Co-Simulation call sequence.
-    pub machine: MachineState,
-    pub core: Simulation,
-}
+/// An FMI 2.0 instance.
+pub type Instance = crate::fmi::instance::Instance<Fmi2>;
 
 impl Instance {
     /// `fmi2Instantiate` after the NULL checks: `Err` holds the message to log (with the
@@ -98,96 +50,10 @@ impl Instance {
                 format!("GUID {guid} does not match this FMU's GUID {expected}"),
             ));
         }
-        Ok(Instance {
-            logger,
-            call: "fmi2Instantiate",
-            machine: MachineState::Instantiated,
-            core: Simulation::with_start_values(),
-        })
+        Ok(Instance::new(logger, "fmi2Instantiate"))
     }
 
-    pub fn log(&self, status: fmi2Status, category: Category, text: &str) {
-        self.logger
-            .log(status, category, &format!("{}: {text}", self.call));
-    }
-
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> FmiResult {
-        self.logger
-            .set_debug_logging(on, categories)
-            .map_err(Failure::error)?;
-        Ok(fmi2OK)
-    }
-
-    pub fn setup_experiment(
-        &mut self,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
-    ) -> FmiResult {
-        let warnings = self
-            .core
-            .setup_experiment(tolerance, start_time, stop_time)
-            .map_err(sim_failure)?;
-        Ok(self.log_warnings(&warnings))
-    }
-
-    pub fn enter_initialization_mode(&mut self) -> FmiResult {
-        self.machine = MachineState::InitializationMode;
-        Ok(fmi2OK)
-    }
-
-    /// Builds the numerics for good; an invalid parameter keeps the instance in
-    /// initializationMode, so the importer may correct it and call again.
-    pub fn exit_initialization_mode(&mut self) -> FmiResult {
-        self.core.initialize().map_err(sim_failure)?;
-        let warnings = self.core.take_warnings();
-        self.machine = MachineState::StepComplete;
-        Ok(self.log_warnings(&warnings))
-    }
-
-    pub(super) fn log_warnings(&self, warnings: &[String]) -> fmi2Status {
-        for w in warnings {
-            self.log(fmi2Warning, Category::StatusWarning, w);
-        }
-        if warnings.is_empty() {
-            fmi2OK
-        } else {
-            fmi2Warning
-        }
-    }
-
-    /// `fmi2DoStep`: from the FMU's time to `current + h`, exactly.
-    pub fn do_step(&mut self, current: f64, h: f64) -> FmiResult {
-        let solver_log = self.logger.is_enabled(Category::Solver);
-        let report = self.core.do_step_reported(current, h, solver_log);
-        if let Some(line) = &report.work {
-            self.log(fmi2OK, Category::Solver, line);
-        }
-        let status = self.log_warnings(&report.warnings);
-        match report.result {
-            Ok(()) => Ok(status),
-            Err(e) => {
-                if matches!(e, SimError::Solver { .. }) {
-                    self.machine = MachineState::StepFailed;
-                }
-                Err(sim_failure(e))
-            }
-        }
-    }
-
-    pub fn terminate(&mut self) -> FmiResult {
-        self.machine = MachineState::Terminated;
-        Ok(fmi2OK)
-    }
-
-    /// Back to the start values and `instantiated`; the logging settings stay.
-    pub fn reset(&mut self) -> FmiResult {
-        self.machine = MachineState::Instantiated;
-        self.core = Simulation::with_start_values();
-        Ok(fmi2OK)
-    }
-
-    pub fn get_status(&self, kind: fmi2StatusKind) -> FmiResult<fmi2Status> {
+    pub fn get_status(&self, kind: fmi2StatusKind) -> FmiResult<Status> {
         Err(no_status("fmi2GetStatus", kind))
     }
 
@@ -220,22 +86,6 @@ impl Instance {
         Err(Failure::error(
             "does not apply: no step is in progress, this FMU never returns fmi2Pending",
         ))
-    }
-
-    /// `fmi2SetFMUstate`: the instance takes over the whole saved state, including its
-    /// parameters, so a state of any instance of this FMU fits (whatever its `n`).
-    pub fn set_fmu_state(&mut self, state: &Saved) -> FmiResult {
-        self.machine = state.machine;
-        self.core = state.core.clone();
-        Ok(fmi2OK)
-    }
-
-    /// `fmi2GetFMUstate`: everything but the identity (name, logger).
-    pub fn fmu_state(&self) -> Saved {
-        Saved {
-            machine: self.machine,
-            core: self.core.clone(),
-        }
     }
 }
 

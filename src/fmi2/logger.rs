@@ -3,12 +3,15 @@
 //! escape, `##` a literal '#'), so no text of ours is ever read as a printf format
 //! (docs/importers.md, item 10).
 //!
-//! Filtering (documented behaviour, FMI 2.0 leaves it to the FMU) is the
-//! [`Filter`] of `categories.rs`, shared with the FMI 3.0 logger.
+//! Filtering (documented behaviour, FMI 2.0 leaves it to the FMU) is the neutral
+//! [`Filter`] (`src/fmi/logging.rs`).
 
 use std::ffi::CString;
 
-use super::categories::{Category, Filter};
+use crate::fmi::args::to_c_text;
+use crate::fmi::logging::{Category, Filter, Log};
+use crate::fmi::status::Status;
+
 use super::types::{
     fmi2CallbackFunctions, fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status,
 };
@@ -32,19 +35,18 @@ impl Logger {
             filter: Filter::new(logging_on),
         }
     }
+}
 
-    /// Would a message of this category reach the importer?
-    pub fn is_enabled(&self, category: Category) -> bool {
+impl Log for Logger {
+    fn is_enabled(&self, category: Category) -> bool {
         self.callback.is_some() && self.filter.passes(category)
     }
 
-    /// `fmi2SetDebugLogging`: `Err` names an unknown category (then nothing changes).
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+    fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
         self.filter.set(on, categories)
     }
 
-    /// Pass one message to the importer's logger, if it has one and the category is on.
-    pub fn log(&self, status: fmi2Status, category: Category, text: &str) {
+    fn log(&self, status: Status, category: Category, text: &str) {
         if !self.is_enabled(category) {
             return;
         }
@@ -62,17 +64,11 @@ impl Logger {
             callback(
                 self.env,
                 self.instance_name.as_ptr(),
-                status,
+                fmi2Status::from(status),
                 category.as_ptr(),
                 c"%s".as_ptr(),
                 message.as_ptr(),
             );
         }
     }
-}
-
-/// A C string of `text`; an interior NUL (impossible in our own messages, possible in an
-/// echoed importer string) is shown as `\0` instead of truncating the message.
-pub fn to_c_text(text: &str) -> CString {
-    CString::new(text.replace('\0', "\\0")).unwrap_or_default()
 }

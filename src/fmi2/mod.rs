@@ -1,18 +1,18 @@
 //! The FMI 2.0 Co-Simulation C ABI: the only module with `unsafe`. Knows no physics.
 //!
-//! - [`types`]: the C types of the standard's headers, transcribed once;
-//! - [`exports`] (+ [`exports_state`]): the 34 `#[no_mangle]` functions, each a few lines
-//!   handing off to safe code, each checked against its `fmi2XxxTYPE` at compile time;
-//! - [`boundary`]: handles, NULL/length helpers, the panic boundary;
-//! - [`state_machine`]: the Co-Simulation call-order table and its one check;
-//! - [`instance`] and [`dispatch`] (safe): the instance (logger, call-order state and the
-//!   core, `crate::simulation::Simulation`), its life cycle, `fmi2DoStep`, and the get/set
-//!   dispatch through `crate::variables`;
-//! - [`fmu_state`] (safe): FMU states: the call-order state and a copy of the core; bytes in
-//!   the core's one format (src/simulation/state_codec.rs) under this layer's magic and GUID;
-//! - [`capabilities`] (safe): the calls the declared capability flags switch off, refused;
-//! - [`logger`]: the importer's logger, called with "%s"; [`categories`] (safe): the log
-//!   categories, also used by the packager for `<LogCategories>` ([`categories::LOG_CATEGORIES`], re-exported by `crate::interface`).
+//! Only what is FMI 2.0's lives here; the guard, the instance, the get/set rules, the
+//! capabilities and the FMU-state envelope are the neutral core's (`src/fmi/`), and this
+//! layer plugs into it with [`Fmi2`], its `impl Version`.
+//!
+//! - [`types`]: the C types of the standard's headers, transcribed once, and the status cast;
+//! - [`exports`] (+ [`exports_state`]): the `#[no_mangle]` functions of
+//!   `crate::interface::FMI2_CS_FUNCTION_NAMES`, each a few lines handing off to safe code,
+//!   each checked against its `fmi2XxxTYPE` at compile time;
+//! - [`boundary`]: the neutral guard with the FMI 2.0 status at its edge;
+//! - [`state_machine`]: the Co-Simulation call-order table and its state names;
+//! - [`instance`] and [`dispatch`] (safe): fmi2Instantiate's checks, the status queries,
+//!   fmi2CancelStep, input derivatives and the (absent) String variables;
+//! - [`logger`]: the importer's variadic logger, called with "%s".
 //!
 //! # Behaviour where the standard leaves room (chosen here)
 //! - **Status after fmi2Error.** Every fmi2Error this FMU returns means "the call was
@@ -48,14 +48,72 @@
 //!   reach) and fmi2Instantiate with NULL callbacks return fmi2Error / NULL silently.
 
 pub mod boundary;
-pub mod capabilities;
-pub mod categories;
 pub mod dispatch;
 pub mod exports;
 pub mod exports_state;
-pub mod fmu_state;
-pub mod handle;
 pub mod instance;
 pub mod logger;
 pub mod state_machine;
 pub mod types;
+
+use crate::fmi::capabilities::Capability;
+use crate::fmi::status::Failure;
+use crate::fmi::version::Version;
+use crate::variables::VarType;
+
+use state_machine::{Call, MachineState};
+
+/// The FMI 2.0 Co-Simulation interface, as the neutral core (`src/fmi/`) sees it.
+pub struct Fmi2;
+
+impl Version for Fmi2 {
+    type State = MachineState;
+    type Call = Call;
+    type Logger = logger::Logger;
+
+    const STANDARD: &'static str = "FMI 2.0";
+    const INSTANCE_MAGIC: u64 = 0x5452_494c_4159_4552; // "TRILAYER"
+    const STATE_MAGIC: u64 = 0x5452_494c_5354_4154; // "TRILSTAT"
+    const TOKEN_NAME: &'static str = "GUID";
+    const STATE_ARG: (&'static str, &'static str) = ("FMUstate", "*FMUstate");
+    const EXIT_INITIALIZATION_MODE: Call = Call::ExitInitializationMode;
+    const SERIALIZED_STATE_SIZE: Call = Call::SerializedFMUstateSize;
+    const HAS_TIME: bool = false;
+
+    fn name(call: Call) -> &'static str {
+        call.name()
+    }
+
+    fn allowed(call: Call, state: MachineState) -> bool {
+        call.allowed_in(state)
+    }
+
+    /// Every Error means "refused, no effect": the state stays.
+    fn after_error(state: MachineState) -> MachineState {
+        state
+    }
+
+    fn type_name(ty: VarType) -> &'static str {
+        ty.fmi_name()
+    }
+
+    /// Both lengths are `nvr` in every FMI 2.0 signature: a difference is internal.
+    fn check_lengths(n_vr: usize, n_values: usize) -> Result<(), Failure> {
+        if n_vr != n_values {
+            return Err(Failure::error(format!(
+                "internal: {n_vr} value references but {n_values} values"
+            )));
+        }
+        Ok(())
+    }
+
+    fn attribute(c: Capability) -> &'static str {
+        match c {
+            Capability::FmuState => "canGetAndSetFMUstate",
+            Capability::Serialization => "canSerializeFMUstate",
+            Capability::InputDerivatives => "canInterpolateInputs",
+            Capability::DirectionalDerivative => "providesDirectionalDerivative",
+            Capability::OutputDerivatives => "maxOutputDerivativeOrder",
+        }
+    }
+}

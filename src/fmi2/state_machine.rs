@@ -12,8 +12,13 @@
 //!
 //! Which *variable* may be set in which state is decided per variable in `dispatch.rs`.
 //!
+//! The check itself, and what an illegal call logs, is the neutral guard's
+//! (`src/fmi/guard.rs`); this file is the FMI 2.0 data it reads.
+//!
 //! `fmi2FreeInstance` is not in the table: it frees in every state, because refusing it
 //! would leak the instance.
+
+use crate::fmi::version::Machine;
 
 /// A state of the Co-Simulation state machine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -159,8 +164,18 @@ const STATUS: u16 = mask(&[
     S::Terminated,
 ]);
 
+impl Call {
+    /// The number of rows: every function of `FMI2_CS_FUNCTION_NAMES` but fmi2FreeInstance.
+    pub const COUNT: usize = Call::GetStringStatus as usize + 1;
+}
+
+const _: () = assert!(
+    Call::COUNT + 1 == crate::interface::FMI2_CS_FUNCTION_NAMES.len(),
+    "one row per function but fmi2FreeInstance"
+);
+
 /// The allowed states of each [`Call`], indexed by `Call as usize`.
-const ALLOWED: [u16; 33] = [
+const ALLOWED: [u16; Call::COUNT] = [
     /* GetTypesPlatform */ u16::MAX,
     /* GetVersion */ u16::MAX,
     /* SetDebugLogging */ ALIVE,
@@ -217,7 +232,7 @@ impl Call {
         // The enum follows FMI2_CS_FUNCTION_NAMES with fmi2FreeInstance left out.
         let k = self as usize;
         let k = if k >= 4 { k + 1 } else { k };
-        super::types::FMI2_CS_FUNCTION_NAMES[k]
+        crate::interface::FMI2_CS_FUNCTION_NAMES[k]
     }
 
     pub fn allowed_in(self, state: MachineState) -> bool {
@@ -225,16 +240,46 @@ impl Call {
     }
 }
 
+impl Machine for MachineState {
+    const INSTANTIATED: Self = S::Instantiated;
+    const INITIALIZATION_MODE: Self = S::InitializationMode;
+    const STEPPING: Self = S::StepComplete;
+    const STEP_FAILED: Self = S::StepFailed;
+    const TERMINATED: Self = S::Terminated;
+    const FATAL: Self = S::Fatal;
+
+    fn name(self) -> &'static str {
+        MachineState::name(self)
+    }
+
+    fn to_byte(self) -> u8 {
+        MachineState::to_byte(self)
+    }
+
+    fn from_byte(b: u8) -> Option<Self> {
+        MachineState::from_byte(b)
+    }
+
+    /// No state is taken in start, stepInProgress or fatal; the stepping states need an
+    /// initialized simulation, the configuring ones must not have one.
+    fn saved_initialization(self) -> Option<Option<bool>> {
+        match self {
+            S::Start | S::StepInProgress | S::Fatal => None,
+            S::StepComplete | S::StepFailed | S::StepCanceled | S::Terminated => Some(Some(true)),
+            S::Instantiated | S::InitializationMode => Some(Some(false)),
+            S::Error => Some(None),
+        }
+    }
+}
+
 /// The one check: `Err` holds the log text of an illegal call.
-pub fn check(call: Call, state: MachineState) -> Result<(), String> {
+#[cfg(test)]
+fn check(call: Call, state: MachineState) -> Result<(), String> {
+    use crate::fmi::version::Version;
     if call.allowed_in(state) {
         Ok(())
     } else {
-        Err(format!(
-            "{}: illegal call sequence (state {})",
-            call.name(),
-            state.name()
-        ))
+        Err(super::Fmi2::illegal(call, state))
     }
 }
 

@@ -7,8 +7,7 @@
 //! enum with the header's values.
 //!
 //! The names follow the standard's spelling, hence the lint exemptions.
-//! Transcribed whole: a few values (e.g. the `Pending` status, `fmi3True`) are not used
-//! by this FMU.
+//! Transcribed whole: a few values (e.g. the `Pending` status) are not used by this FMU.
 #![allow(
     non_camel_case_types,
     non_snake_case,
@@ -52,6 +51,20 @@ pub enum fmi2Status {
     fmi2Error = 3,
     fmi2Fatal = 4,
     fmi2Pending = 5,
+}
+
+impl From<crate::fmi::status::Status> for fmi2Status {
+    /// The status cast at the edge: the neutral values are this header's.
+    fn from(s: crate::fmi::status::Status) -> fmi2Status {
+        use crate::fmi::status::Status;
+        match s {
+            Status::Ok => fmi2Status::fmi2OK,
+            Status::Warning => fmi2Status::fmi2Warning,
+            Status::Discard => fmi2Status::fmi2Discard,
+            Status::Error => fmi2Status::fmi2Error,
+            Status::Fatal => fmi2Status::fmi2Fatal,
+        }
+    }
 }
 
 /// `typedef enum { fmi2ModelExchange, fmi2CoSimulation } fmi2Type;`
@@ -99,7 +112,7 @@ pub struct fmi2CallbackFunctions {
     pub componentEnvironment: fmi2ComponentEnvironment,
 }
 
-// ---- fmi2FunctionTypes.h: the 34 function types -----------------------------------------
+// ---- fmi2FunctionTypes.h: the function types -----------------------------------------
 
 // Common functions.
 pub type fmi2GetTypesPlatformTYPE = unsafe extern "C" fn() -> *const c_char;
@@ -224,42 +237,3 @@ pub type fmi2GetBooleanStatusTYPE =
     unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2Boolean) -> fmi2Status;
 pub type fmi2GetStringStatusTYPE =
     unsafe extern "C" fn(fmi2Component, fmi2StatusKind, *mut fmi2String) -> fmi2Status;
-
-/// The names of the 34 functions every FMI 2.0 Co-Simulation FMU exports, in the order
-/// of `fmi2FunctionTypes.h` (common functions, then Co-Simulation).
-pub const FMI2_CS_FUNCTION_NAMES: [&str; 34] = [
-    "fmi2GetTypesPlatform",
-    "fmi2GetVersion",
-    "fmi2SetDebugLogging",
-    "fmi2Instantiate",
-    "fmi2FreeInstance",
-    "fmi2SetupExperiment",
-    "fmi2EnterInitializationMode",
-    "fmi2ExitInitializationMode",
-    "fmi2Terminate",
-    "fmi2Reset",
-    "fmi2GetReal",
-    "fmi2GetInteger",
-    "fmi2GetBoolean",
-    "fmi2GetString",
-    "fmi2SetReal",
-    "fmi2SetInteger",
-    "fmi2SetBoolean",
-    "fmi2SetString",
-    "fmi2GetFMUstate",
-    "fmi2SetFMUstate",
-    "fmi2FreeFMUstate",
-    "fmi2SerializedFMUstateSize",
-    "fmi2SerializeFMUstate",
-    "fmi2DeSerializeFMUstate",
-    "fmi2GetDirectionalDerivative",
-    "fmi2SetRealInputDerivatives",
-    "fmi2GetRealOutputDerivatives",
-    "fmi2DoStep",
-    "fmi2CancelStep",
-    "fmi2GetStatus",
-    "fmi2GetRealStatus",
-    "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus",
-    "fmi2GetStringStatus",
-];

@@ -1,9 +1,9 @@
 //! The FMI 3.0 functions this Co-Simulation FMU provides: life cycle, get/set, FMU state
-//! and fmi3DoStep. Each body converts the C arguments with the helpers of
-//! `fmi2/boundary.rs` and hands off to safe code (`instance.rs`, `dispatch.rs`) inside the
-//! panic boundary of `boundary.rs`. The functions that do not apply to this FMU are in
-//! `exports_other.rs`; every one of the 75 is checked against its `fmi3XxxTYPE` at compile
-//! time (`exports_other.rs`, bottom).
+//! and fmi3DoStep. Each body converts the C arguments with the neutral helpers
+//! (`src/fmi/args.rs`) and hands off to safe code (the neutral instance, get/set rules and
+//! FMU-state envelope; `instance.rs`, `dispatch.rs`) inside the guard of `boundary.rs`. The
+//! functions that do not apply to this FMU are in `exports_other.rs`; every export is
+//! checked against its `fmi3XxxTYPE` at compile time (`exports_other.rs`, bottom).
 //!
 //! Common safety contract of every function taking `instance: fmi3Instance`: it is NULL or
 //! a value returned by fmi3InstantiateCoSimulation of this library and not yet freed, and
@@ -15,22 +15,18 @@
 use std::ffi::c_char;
 use std::ptr::null_mut;
 
-use crate::fmi2::boundary::{out_ref, slice, slice_mut, text};
-use crate::fmi2::categories::Category;
-use crate::fmi2::instance::Failure;
-use crate::fmi2::types::fmi2Status::fmi2OK;
+use crate::fmi::args::{category_names, out_ref, slice, slice_mut, text};
+use crate::fmi::guard::{free_instance, guarded_instantiate, into_handle};
+use crate::fmi::logging::{Category, Log};
+use crate::fmi::status::Status;
 
-use super::boundary::{
-    fmu_state, free_fmu_state, free_instance, guarded, guarded_instantiate, into_fmu_state,
-    into_instance,
-};
+use super::boundary::guarded;
 use super::dispatch::{check_n_values, no_variables_of};
-use super::fmu_state::{deserialize, serialize};
 use super::instance::{Instance, Instantiation};
 use super::logger::Logger;
 use super::state_machine::Call;
-use super::types::fmi3Status::{self, *};
 use super::types::*;
+use super::Fmi3;
 
 // ---- no instance ---------------------------------------------------------------------------
 
@@ -71,7 +67,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
     guarded_instantiate(logger, "fmi3InstantiateCoSimulation", || {
         let fail = |logger: Logger, text: &str| {
             logger.log(
-                fmi3Error,
+                Status::Error,
                 Category::StatusError,
                 &format!("fmi3InstantiateCoSimulation: {text}"),
             );
@@ -98,7 +94,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
             log_message: logMessage,
         };
         match Instance::instantiate(&a) {
-            Ok(instance) => into_instance(instance),
+            Ok(instance) => into_handle(instance),
             Err((logger, message)) => fail(logger, &message),
         }
     })
@@ -111,7 +107,7 @@ pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
 #[no_mangle]
 pub unsafe extern "C" fn fmi3FreeInstance(instance: fmi3Instance) {
     // SAFETY: common contract.
-    unsafe { free_instance(instance) }
+    unsafe { free_instance::<Fmi3>(instance) }
 }
 
 // ---- life cycle ------------------------------------------------------------------------------
@@ -128,18 +124,13 @@ pub unsafe extern "C" fn fmi3SetDebugLogging(
     // SAFETY: common contract; pointers are checked by the helpers.
     unsafe {
         guarded(instance, Call::SetDebugLogging, |i| {
-            let ptrs = slice(categories, nCategories, "categories[]")?;
-            let names = ptrs
-                .iter()
-                .map(|&p| text(p, "categories[k]"))
-                .collect::<Result<Vec<_>, _>>()?;
+            let names = category_names(categories, nCategories)?;
             i.set_debug_logging(loggingOn, &names)
         })
     }
 }
 
-/// The experiment and the step into Initialization Mode (FMI 2.0's fmi2SetupExperiment
-/// and fmi2EnterInitializationMode in one).
+/// The experiment and the step into Initialization Mode in one call.
 ///
 /// # Safety
 /// Common contract.
@@ -157,7 +148,9 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
     // SAFETY: common contract.
     unsafe {
         guarded(instance, Call::EnterInitializationMode, |i| {
-            i.enter_initialization_mode(tolerance, startTime, stop)
+            let status = i.setup_experiment(tolerance, startTime, stop)?;
+            i.enter_initialization_mode()?;
+            Ok(status)
         })
     }
 }
@@ -222,10 +215,10 @@ pub unsafe extern "C" fn fmi3DoStep(
             let result = i.do_step(currentCommunicationPoint, communicationStepSize);
             // Written on success and on Discard (then with the last good time); an
             // fmi3Error leaves the outputs undefined, as the standard says.
-            if result.as_ref().map_or_else(
-                |f| f.status == crate::fmi2::types::fmi2Status::fmi2Discard,
-                |_| true,
-            ) {
+            if result
+                .as_ref()
+                .map_or_else(|f| f.status == Status::Discard, |_| true)
+            {
                 *event = false;
                 *terminate = false;
                 *early = false;
@@ -270,7 +263,7 @@ macro_rules! get_set {
 get_set!(
     fmi3GetFloat64,
     GetFloat64,
-    get_float64,
+    get_real,
     *mut fmi3Float64,
     *mut f64,
     slice_mut
@@ -278,7 +271,7 @@ get_set!(
 get_set!(
     fmi3SetFloat64,
     SetFloat64,
-    set_float64,
+    set_real,
     *const fmi3Float64,
     *const f64,
     slice
@@ -286,7 +279,7 @@ get_set!(
 get_set!(
     fmi3GetInt32,
     GetInt32,
-    get_int32,
+    get_integer,
     *mut fmi3Int32,
     *mut i32,
     slice_mut
@@ -294,7 +287,7 @@ get_set!(
 get_set!(
     fmi3SetInt32,
     SetInt32,
-    set_int32,
+    set_integer,
     *const fmi3Int32,
     *const i32,
     slice
@@ -428,17 +421,7 @@ pub unsafe extern "C" fn fmi3GetFMUState(
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(instance, Call::GetFMUState, |i| {
-            let out = out_ref(FMUState, "FMUState")?;
-            if out.is_null() {
-                *out = into_fmu_state(i.snapshot());
-            } else {
-                fmu_state(*out, "*FMUState")?.value = i.snapshot();
-            }
-            Ok(fmi2OK)
-        })
-    }
+    unsafe { guarded(instance, Call::GetFMUState, |i| i.get_fmu_state(FMUState)) }
 }
 
 /// Restores a state saved by any instance of this FMU (with its parameters and its
@@ -452,12 +435,7 @@ pub unsafe extern "C" fn fmi3SetFMUState(
     FMUState: fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(instance, Call::SetFMUState, |i| {
-            let h = fmu_state(FMUState, "FMUState")?;
-            i.restore(&h.value)
-        })
-    }
+    unsafe { guarded(instance, Call::SetFMUState, |i| i.set_fmu_state(FMUState)) }
 }
 
 /// Frees `*FMUState` and sets it to NULL; `*FMUState == NULL` is a no-op.
@@ -470,12 +448,7 @@ pub unsafe extern "C" fn fmi3FreeFMUState(
     FMUState: *mut fmi3FMUState,
 ) -> fmi3Status {
     // SAFETY: common contract; the helpers check every pointer.
-    unsafe {
-        guarded(instance, Call::FreeFMUState, |_| {
-            free_fmu_state(out_ref(FMUState, "FMUState")?)?;
-            Ok(fmi2OK)
-        })
-    }
+    unsafe { guarded(instance, Call::FreeFMUState, |i| i.free_fmu_state(FMUState)) }
 }
 
 /// # Safety
@@ -488,11 +461,8 @@ pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
 ) -> fmi3Status {
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
-        guarded(instance, Call::SerializedFMUStateSize, |_| {
-            let h = fmu_state(FMUState, "FMUState")?;
-            let out = out_ref(size, "size")?;
-            *out = serialize(&h.value).len();
-            Ok(fmi2OK)
+        guarded(instance, Call::SerializedFMUStateSize, |i| {
+            i.serialized_fmu_state_size(FMUState, size)
         })
     }
 }
@@ -511,24 +481,14 @@ pub unsafe extern "C" fn fmi3SerializeFMUState(
 ) -> fmi3Status {
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
-        guarded(instance, Call::SerializeFMUState, |_| {
-            let h = fmu_state(FMUState, "FMUState")?;
-            let bytes = serialize(&h.value);
-            if size < bytes.len() {
-                return Err(Failure::error(format!(
-                    "size {size} is smaller than the serialized state ({} bytes, see fmi3SerializedFMUStateSize)",
-                    bytes.len()
-                )));
-            }
-            let out = slice_mut(serializedState, size, "serializedState[]")?;
-            out[..bytes.len()].copy_from_slice(&bytes);
-            Ok(fmi2OK)
+        guarded(instance, Call::SerializeFMUState, |i| {
+            i.serialize_fmu_state(FMUState, serializedState, size)
         })
     }
 }
 
-/// Reads serialized bytes (from any process or instance of this FMI 3.0 FMU; an FMI 2.0
-/// state is refused). `*FMUState == NULL` allocates; otherwise that state is overwritten.
+/// Reads serialized bytes (from any process or instance of this FMI 3.0 FMU; a state of
+/// the library's other FMU is refused by name). `*FMUState == NULL` allocates; otherwise that state is overwritten.
 /// Bad bytes are refused with a message saying what was wrong.
 ///
 /// # Safety
@@ -543,17 +503,8 @@ pub unsafe extern "C" fn fmi3DeserializeFMUState(
 ) -> fmi3Status {
     // SAFETY: common contract; the helpers check every pointer.
     unsafe {
-        guarded(instance, Call::DeserializeFMUState, |_| {
-            let bytes = slice(serializedState, size, "serializedState[]")?;
-            let out = out_ref(FMUState, "FMUState")?;
-            let state = deserialize(bytes)
-                .map_err(|e| Failure::error(format!("serialized state refused: {e}")))?;
-            if out.is_null() {
-                *out = into_fmu_state(state);
-            } else {
-                fmu_state(*out, "*FMUState")?.value = state;
-            }
-            Ok(fmi2OK)
+        guarded(instance, Call::DeserializeFMUState, |i| {
+            i.deserialize_fmu_state(serializedState, size, FMUState)
         })
     }
 }

@@ -2,22 +2,25 @@
 //! Scheduled Execution, clocks, Event Mode, Configuration Mode, variable dependencies and
 //! partial derivatives. Each one logs why it does not apply and returns fmi3Error (the
 //! two other instantiate functions: NULL), so by the FMI 3.0 rule the instance is then
-//! Terminated. None of their array arguments is read. At the bottom: every one of the 75
-//! exports against its type of fmi3FunctionTypes.h, checked at compile time.
+//! Terminated. None of their array arguments is read. The derivative functions are refused
+//! by the capabilities the modelDescription declares (`src/fmi/capabilities.rs`). At the
+//! bottom: every export against its type of fmi3FunctionTypes.h, checked at compile time.
 //!
 //! Safety contract: as in `exports.rs`.
 #![allow(non_snake_case)]
 
 use std::ptr::null_mut;
 
-use crate::fmi2::categories::Category;
+use crate::fmi::capabilities::{refuse, Capability};
+use crate::fmi::logging::{Category, Log};
+use crate::fmi::status::Status;
 
 use super::boundary::guarded;
 use super::exports::*;
 use super::logger::Logger;
 use super::state_machine::Call;
-use super::types::fmi3Status::{self, *};
 use super::types::*;
+use super::Fmi3;
 
 /// Log why an instantiate function other than Co-Simulation returns NULL.
 fn refuse_instantiate(
@@ -29,7 +32,7 @@ fn refuse_instantiate(
 ) -> fmi3Instance {
     let _ = std::panic::catch_unwind(|| {
         Logger::new(logMessage, env, loggingOn).log(
-            fmi3Error,
+            Status::Error,
             Category::StatusError,
             &format!("{function}: {why}"),
         )
@@ -177,17 +180,6 @@ not_provided! {
             _dependencyKinds: *mut fmi3DependencyKind,
             _nDependencies: usize,
         ) => GetVariableDependencies;
-    "this FMU declares no providesDirectionalDerivative":
-        fmi3GetDirectionalDerivative(
-            _unknowns: *const fmi3ValueReference,
-            _nUnknowns: usize,
-            _knowns: *const fmi3ValueReference,
-            _nKnowns: usize,
-            _seed: *const fmi3Float64,
-            _nSeed: usize,
-            _sensitivity: *mut fmi3Float64,
-            _nSensitivity: usize,
-        ) => GetDirectionalDerivative;
     "this FMU declares no providesAdjointDerivatives":
         fmi3GetAdjointDerivative(
             _unknowns: *const fmi3ValueReference,
@@ -246,19 +238,56 @@ not_provided! {
         ) => GetNumberOfContinuousStates;
     "this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already":
         fmi3EnterStepMode() => EnterStepMode;
-    "the modelDescription declares maxOutputDerivativeOrder = 0":
-        fmi3GetOutputDerivatives(
-            _valueReferences: *const fmi3ValueReference,
-            _nValueReferences: usize,
-            _orders: *const fmi3Int32,
-            _values: *mut fmi3Float64,
-            _nValues: usize,
-        ) => GetOutputDerivatives;
     "Scheduled Execution is not supported: this FMU is Co-Simulation only":
         fmi3ActivateModelPartition(
             _clockReference: fmi3ValueReference,
             _activationTime: fmi3Float64,
         ) => ActivateModelPartition;
+}
+
+/// Not provided: the modelDescription declares `providesDirectionalDerivatives="false"`.
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
+    instance: fmi3Instance,
+    _unknowns: *const fmi3ValueReference,
+    _nUnknowns: usize,
+    _knowns: *const fmi3ValueReference,
+    _nKnowns: usize,
+    _seed: *const fmi3Float64,
+    _nSeed: usize,
+    _sensitivity: *mut fmi3Float64,
+    _nSensitivity: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe {
+        guarded(instance, Call::GetDirectionalDerivative, |_| {
+            refuse::<Fmi3>(Capability::DirectionalDerivative)
+        })
+    }
+}
+
+/// Not provided: the modelDescription's `maxOutputDerivativeOrder` is 0 (the default).
+///
+/// # Safety
+/// Common contract; no other argument is read.
+#[no_mangle]
+pub unsafe extern "C" fn fmi3GetOutputDerivatives(
+    instance: fmi3Instance,
+    _valueReferences: *const fmi3ValueReference,
+    _nValueReferences: usize,
+    _orders: *const fmi3Int32,
+    _values: *mut fmi3Float64,
+    _nValues: usize,
+) -> fmi3Status {
+    // SAFETY: common contract; no other argument is read.
+    unsafe {
+        guarded(instance, Call::GetOutputDerivatives, |_| {
+            refuse::<Fmi3>(Capability::OutputDerivatives)
+        })
+    }
 }
 
 // ---- every export against its type of fmi3FunctionTypes.h ------------------------------------

@@ -3,13 +3,15 @@
 //! it is, with '#' doubled (FMI 3.0 §2.3: `#<valueReference>#` references a variable, `##`
 //! is a literal '#'). `instanceEnvironment` goes back unchanged with every call.
 //!
-//! Filtering is the [`Filter`] shared with FMI 2.0, with one rule of FMI 3.0 on top: with
+//! Filtering is the neutral [`Filter`] (`src/fmi/logging.rs`), with one rule of FMI 3.0 on
+//! top: with
 //! `loggingOn = fmi3False` at instantiation the callback is never called, errors included,
 //! until fmi3SetDebugLogging switches categories on; `fmi3SetDebugLogging(fmi3False, 0, _)`
 //! silences it again.
 
-use crate::fmi2::categories::{Category, Filter};
-use crate::fmi2::logger::to_c_text;
+use crate::fmi::args::to_c_text;
+use crate::fmi::logging::{Category, Filter, Log};
+use crate::fmi::status::Status;
 
 use super::types::{fmi3InstanceEnvironment, fmi3LogMessageCallback, fmi3Status};
 
@@ -33,14 +35,14 @@ impl Logger {
             silenced: !logging_on,
         }
     }
+}
 
-    /// Would a message of this category reach the importer?
-    pub fn is_enabled(&self, category: Category) -> bool {
+impl Log for Logger {
+    fn is_enabled(&self, category: Category) -> bool {
         self.callback.is_some() && !self.silenced && self.filter.passes(category)
     }
 
-    /// `fmi3SetDebugLogging`: `Err` names an unknown category (then nothing changes).
-    pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
+    fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), String> {
         if !on && categories.is_empty() {
             self.filter.set(false, &[])?;
             self.silenced = true;
@@ -53,8 +55,7 @@ impl Logger {
         Ok(())
     }
 
-    /// Pass one message to the importer, if it has a callback and the category is on.
-    pub fn log(&self, status: fmi3Status, category: Category, text: &str) {
+    fn log(&self, status: Status, category: Category, text: &str) {
         if !self.is_enabled(category) {
             return;
         }
@@ -67,6 +68,13 @@ impl Logger {
         // stay valid for the life of the instance; both strings are NUL-terminated and
         // owned by this frame, alive during the call; `env` is passed back unchanged and
         // never dereferenced.
-        unsafe { callback(self.env, status, category.as_ptr(), message.as_ptr()) }
+        unsafe {
+            callback(
+                self.env,
+                fmi3Status::from(status),
+                category.as_ptr(),
+                message.as_ptr(),
+            )
+        }
     }
 }

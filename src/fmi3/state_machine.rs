@@ -1,5 +1,6 @@
 //! The FMI 3.0 Co-Simulation call-order state machine (FMI 3.0 §2.3 and §4.2) as data: one
-//! const table of allowed states per function, and one check, as in `fmi2/state_machine.rs`.
+//! const table of allowed states per function; the one check and its log text are the
+//! neutral guard's (`src/fmi/guard.rs`).
 //!
 //! The states are the ones this FMU can be in: it has no Event Mode (`eventModeUsed` is
 //! refused at instantiation), no Configuration Mode and no clocks, so Co-Simulation is
@@ -10,10 +11,10 @@
 //! The standard's rule for errors (§2.3, super state FMU State Settable): **any fmi3Error
 //! puts the instance into `terminated`**, where values may still be read (for debugging),
 //! the FMU state saved or restored, and fmi3Reset brings it back to `instantiated`. The
-//! boundary applies that rule after every call (`boundary.rs`); a caught panic is
+//! guard applies that rule after every call (`Fmi3::after_error`); a caught panic is
 //! fmi3Fatal and leaves the instance `fatal`, usable only by fmi3FreeInstance.
 //!
-//! Deviations towards importers as they are (the same as in FMI 2.0, docs/importers.md):
+//! Deviations towards importers as they are (docs/importers.md):
 //! `fmi3Get*` is also accepted in `instantiated` (start values, parameters and the initial
 //! outputs computed from them), and `fmi3Set*` of inputs in `instantiated`, which the
 //! standard allows anyway. Which *variable* may be set in which state is decided per
@@ -23,6 +24,8 @@
 //! configuration mode, event mode, derivatives, dependencies) are allowed in every live
 //! state here so that their body can say *why* they do not apply, instead of a bare
 //! "illegal call sequence"; they return fmi3Error, so the error rule applies to them too.
+
+use crate::fmi::version::Machine;
 
 /// A state of the Co-Simulation state machine (those this FMU can reach).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -84,7 +87,11 @@ impl MachineState {
     }
 }
 
-/// Every function of fmi3Functions.h, in the header's order (`FMI3_FUNCTION_NAMES`).
+/// Every function of fmi3Functions.h, in the header's order
+/// (`crate::interface::FMI3_FUNCTION_NAMES`).
+// The rows of the functions that take no instance (GetVersion, the instantiate functions,
+// FreeInstance) are in the table for completeness; no export checks them.
+#[allow(dead_code)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u8)]
 pub enum Call {
@@ -261,10 +268,26 @@ const ALIVE: u16 = mask(&[
     S::Terminated,
 ]);
 const GET: u16 = ALIVE;
-const SET: u16 = mask(&[S::Instantiated, S::InitializationMode, S::StepMode]);
+/// Step Mode after a discarded step is Step Mode (§4.2): inputs may be set there too.
+const SET: u16 = mask(&[
+    S::Instantiated,
+    S::InitializationMode,
+    S::StepMode,
+    S::StepDiscarded,
+]);
+
+impl Call {
+    /// The number of rows: one per function of `FMI3_FUNCTION_NAMES`.
+    pub const COUNT: usize = Call::ActivateModelPartition as usize + 1;
+}
+
+const _: () = assert!(
+    Call::COUNT == crate::interface::FMI3_FUNCTION_NAMES.len(),
+    "one row per function"
+);
 
 /// The allowed states of each [`Call`], indexed by `Call as usize`.
-const ALLOWED: [u16; 75] = [
+const ALLOWED: [u16; Call::COUNT] = [
     /* GetVersion */ u16::MAX,
     /* SetDebugLogging */ ALIVE,
     /* InstantiateModelExchange */ mask(&[S::Start]),
@@ -345,7 +368,7 @@ const ALLOWED: [u16; 75] = [
 impl Call {
     /// The C name of the function.
     pub fn name(self) -> &'static str {
-        super::types::FMI3_FUNCTION_NAMES[self as usize]
+        crate::interface::FMI3_FUNCTION_NAMES[self as usize]
     }
 
     /// Whether the table accepts this call in `state`.
@@ -354,16 +377,47 @@ impl Call {
     }
 }
 
+impl Machine for MachineState {
+    const INSTANTIATED: Self = S::Instantiated;
+    const INITIALIZATION_MODE: Self = S::InitializationMode;
+    const STEPPING: Self = S::StepMode;
+    const STEP_FAILED: Self = S::StepDiscarded;
+    const TERMINATED: Self = S::Terminated;
+    const FATAL: Self = S::Fatal;
+
+    fn name(self) -> &'static str {
+        MachineState::name(self)
+    }
+
+    fn to_byte(self) -> u8 {
+        MachineState::to_byte(self)
+    }
+
+    fn from_byte(b: u8) -> Option<Self> {
+        MachineState::from_byte(b)
+    }
+
+    /// No state is taken in start or fatal; Step Mode needs an initialized simulation, the
+    /// configuring states must not have one, Terminated (reached from any state by the
+    /// error rule) may be either.
+    fn saved_initialization(self) -> Option<Option<bool>> {
+        match self {
+            S::Start | S::Fatal => None,
+            S::StepMode | S::StepDiscarded => Some(Some(true)),
+            S::Instantiated | S::InitializationMode => Some(Some(false)),
+            S::Terminated => Some(None),
+        }
+    }
+}
+
 /// The one check: `Err` holds the log text of an illegal call.
-pub fn check(call: Call, state: MachineState) -> Result<(), String> {
+#[cfg(test)]
+fn check(call: Call, state: MachineState) -> Result<(), String> {
+    use crate::fmi::version::Version;
     if call.allowed_in(state) {
         Ok(())
     } else {
-        Err(format!(
-            "{}: illegal call sequence (state {})",
-            call.name(),
-            state.name()
-        ))
+        Err(super::Fmi3::illegal(call, state))
     }
 }
 

@@ -1,6 +1,6 @@
 //! The C types of FMI 3.0 (`fmi3PlatformTypes.h`, `fmi3FunctionTypes.h`), transcribed once.
 //!
-//! As in `fmi2/types.rs`: enumerations the importer passes *to* us (`fmi3DependencyKind`,
+//! Enumerations the importer passes *to* us (`fmi3DependencyKind`,
 //! `fmi3IntervalQualifier` as output only) are not needed as Rust enums; `fmi3Status` is
 //! only ever produced by this crate, so it is a `repr(C)` enum with the header's values.
 //! `fmi3Boolean` and `fmi3Clock` are C `bool`: one byte, which Rust's `bool` is (same size,
@@ -62,6 +62,20 @@ pub enum fmi3Status {
     fmi3Fatal = 4,
 }
 
+impl From<crate::fmi::status::Status> for fmi3Status {
+    /// The status cast at the edge: the neutral values are this header's.
+    fn from(s: crate::fmi::status::Status) -> fmi3Status {
+        use crate::fmi::status::Status;
+        match s {
+            Status::Ok => fmi3Status::fmi3OK,
+            Status::Warning => fmi3Status::fmi3Warning,
+            Status::Discard => fmi3Status::fmi3Discard,
+            Status::Error => fmi3Status::fmi3Error,
+            Status::Fatal => fmi3Status::fmi3Fatal,
+        }
+    }
+}
+
 /// `fmi3DependencyKind` (written by fmi3GetVariableDependencies only).
 #[repr(transparent)]
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -92,7 +106,7 @@ pub type fmi3IntermediateUpdateCallback = unsafe extern "C" fn(
 pub type fmi3LockPreemptionCallback = unsafe extern "C" fn();
 pub type fmi3UnlockPreemptionCallback = unsafe extern "C" fn();
 
-// ---- fmi3FunctionTypes.h: the 75 function types ------------------------------------------------
+// ---- fmi3FunctionTypes.h: the function types ------------------------------------------------
 // Every callback argument is nullable (`Option<fn>`, the layout of a nullable C pointer).
 
 type I = fmi3Instance;
@@ -281,85 +295,6 @@ pub type fmi3DoStepTYPE = unsafe extern "C" fn(
 // Scheduled Execution.
 pub type fmi3ActivateModelPartitionTYPE =
     unsafe extern "C" fn(I, fmi3ValueReference, fmi3Float64) -> S;
-
-/// The names of the 75 functions of `fmi3Functions.h`, in the header's order.
-pub const FMI3_FUNCTION_NAMES: [&str; 75] = [
-    "fmi3GetVersion",
-    "fmi3SetDebugLogging",
-    "fmi3InstantiateModelExchange",
-    "fmi3InstantiateCoSimulation",
-    "fmi3InstantiateScheduledExecution",
-    "fmi3FreeInstance",
-    "fmi3EnterInitializationMode",
-    "fmi3ExitInitializationMode",
-    "fmi3EnterEventMode",
-    "fmi3Terminate",
-    "fmi3Reset",
-    "fmi3GetFloat32",
-    "fmi3GetFloat64",
-    "fmi3GetInt8",
-    "fmi3GetUInt8",
-    "fmi3GetInt16",
-    "fmi3GetUInt16",
-    "fmi3GetInt32",
-    "fmi3GetUInt32",
-    "fmi3GetInt64",
-    "fmi3GetUInt64",
-    "fmi3GetBoolean",
-    "fmi3GetString",
-    "fmi3GetBinary",
-    "fmi3GetClock",
-    "fmi3SetFloat32",
-    "fmi3SetFloat64",
-    "fmi3SetInt8",
-    "fmi3SetUInt8",
-    "fmi3SetInt16",
-    "fmi3SetUInt16",
-    "fmi3SetInt32",
-    "fmi3SetUInt32",
-    "fmi3SetInt64",
-    "fmi3SetUInt64",
-    "fmi3SetBoolean",
-    "fmi3SetString",
-    "fmi3SetBinary",
-    "fmi3SetClock",
-    "fmi3GetNumberOfVariableDependencies",
-    "fmi3GetVariableDependencies",
-    "fmi3GetFMUState",
-    "fmi3SetFMUState",
-    "fmi3FreeFMUState",
-    "fmi3SerializedFMUStateSize",
-    "fmi3SerializeFMUState",
-    "fmi3DeserializeFMUState",
-    "fmi3GetDirectionalDerivative",
-    "fmi3GetAdjointDerivative",
-    "fmi3EnterConfigurationMode",
-    "fmi3ExitConfigurationMode",
-    "fmi3GetIntervalDecimal",
-    "fmi3GetIntervalFraction",
-    "fmi3GetShiftDecimal",
-    "fmi3GetShiftFraction",
-    "fmi3SetIntervalDecimal",
-    "fmi3SetIntervalFraction",
-    "fmi3SetShiftDecimal",
-    "fmi3SetShiftFraction",
-    "fmi3EvaluateDiscreteStates",
-    "fmi3UpdateDiscreteStates",
-    "fmi3EnterContinuousTimeMode",
-    "fmi3CompletedIntegratorStep",
-    "fmi3SetTime",
-    "fmi3SetContinuousStates",
-    "fmi3GetContinuousStateDerivatives",
-    "fmi3GetEventIndicators",
-    "fmi3GetContinuousStates",
-    "fmi3GetNominalsOfContinuousStates",
-    "fmi3GetNumberOfEventIndicators",
-    "fmi3GetNumberOfContinuousStates",
-    "fmi3EnterStepMode",
-    "fmi3GetOutputDerivatives",
-    "fmi3DoStep",
-    "fmi3ActivateModelPartition",
-];
 
 const _: () = {
     assert!(size_of::<fmi3Boolean>() == 1 && align_of::<fmi3Boolean>() == 1);

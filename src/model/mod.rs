@@ -37,9 +37,9 @@ mod trig;
 #[cfg(test)]
 mod tests;
 
-pub use input::InputVar;
+pub use input::{Input, InputVar, SquareWave};
 pub use laws::ClampEvents;
 pub use outputs::{ConstantId, Constants, OutputId, Outputs, STATIONS};
 pub use params::{ParamError, Params, N_MAX};
 pub use scale::FORCE_FAR;
-pub use system::{Actuator, Input, ENERGIES};
+pub use system::{Actuator, ENERGIES};

@@ -7,6 +7,7 @@
 //!   W_ext, W_damp, W_mod]`.
 
 use super::electrical::Line;
+use super::input::Input;
 use super::laws::{ClampEvents, Laws};
 use super::mechanics::Chain;
 use super::mechanics_block::MechanicsBlock;
@@ -16,35 +17,6 @@ use crate::solver::{OdeSystem, Tolerances};
 
 /// Number of energy integrals carried as states.
 pub const ENERGIES: usize = 7;
-
-/// The inputs: value at time t is `u + du·(t − t0)`, `f_tip + df_tip·(t − t0)`.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct Input {
-    /// Time the ramps start from, s.
-    pub t0: f64,
-    /// Terminal voltage at `t0`, V.
-    pub u: f64,
-    /// Slope of the terminal voltage, V/s.
-    pub du: f64,
-    /// Tip force (x, y) at `t0`, N.
-    pub f_tip: [f64; 2],
-    /// Slope of the tip force, N/s.
-    pub df_tip: [f64; 2],
-}
-
-impl Input {
-    /// Voltage and tip force at time `t`.
-    pub fn at(&self, t: f64) -> (f64, [f64; 2]) {
-        let dt = t - self.t0;
-        (
-            self.u + self.du * dt,
-            [
-                self.f_tip[0] + self.df_tip[0] * dt,
-                self.f_tip[1] + self.df_tip[1] * dt,
-            ],
-        )
-    }
-}
 
 /// The trilayer actuator as an [`OdeSystem`].
 #[derive(Clone, Debug)]

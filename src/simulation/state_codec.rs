@@ -34,8 +34,6 @@
 //! parameters are validated by building the model from them, the integrator state
 //! against that model). Each refusal says what was wrong.
 
-use std::sync::LazyLock;
-
 use crate::fnv::fnv1a64;
 use crate::model::Input;
 use crate::solver::{IntegratorState, LookAhead, Stats};
@@ -50,8 +48,6 @@ pub const FORMAT_VERSION: u32 = 2;
 
 /// The magic number of states of the safe Rust API ([`Simulation::serialize`]).
 pub const RUST_API_MAGIC: [u8; 8] = *b"TRLYCORE";
-
-static GUID: LazyLock<String> = LazyLock::new(crate::variables::guid);
 
 fn rust_api_format() -> StateFormat<'static> {
     StateFormat::with_guid(RUST_API_MAGIC, "GUID")
@@ -76,7 +72,7 @@ impl StateFormat<'static> {
         StateFormat {
             magic,
             token_name,
-            token: &GUID,
+            token: crate::variables::guid(),
         }
     }
 }

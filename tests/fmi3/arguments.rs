@@ -3,7 +3,7 @@
 
 use std::ptr::{null, null_mut};
 
-use trilayer_fmu::interface::time_value_reference;
+use trilayer_fmu::variables::time_value_reference;
 use trilayer_testkit::abi3::*;
 use trilayer_testkit::fmi::vr;
 use trilayer_testkit::fmi3::*;

@@ -74,10 +74,9 @@ fn fmi2_and_fmi3_states_are_refused_by_the_other_fmu_by_name() {
 
     let mut t = std::ptr::null_mut();
     assert_eq!(f2.deserialize(&b3, &mut t), fmi2Error);
-    assert!(
-        f2.last_message().contains("bad magic number"),
-        "{}",
-        f2.last_message()
+    assert_eq!(
+        f2.last_message(),
+        "fmi2DeSerializeFMUstate: serialized state refused: this is an FMU state of the FMI 3.0 FMU, not of this FMI 2.0 FMU"
     );
     let (mut s2, mut s3) = (s2, s3);
     assert_eq!(f2.free_state(&mut s2), fmi2OK);

@@ -111,7 +111,7 @@ fn cases() -> Vec<Case> {
         case! {"free_fmu_state_null_pointer", Stepping, |f| unsafe { fmi2FreeFMUstate(f.c, null_mut()) }, fmi2Error, Some("fmi2FreeFMUstate: argument FMUstate is NULL"), Continues},
         case! {"get_fmu_state_null_pointer", Stepping, |f| unsafe { fmi2GetFMUstate(f.c, null_mut()) }, fmi2Error, Some("fmi2GetFMUstate: argument FMUstate is NULL"), Continues},
         case! {"set_fmu_state_null", Stepping, |f| f.set_state(null_mut()), fmi2Error, Some("fmi2SetFMUstate: argument FMUstate is NULL"), Continues},
-        case! {"set_fmu_state_foreign", Stepping, |f| f.set_state(foreign()), fmi2Error, Some("is not an FMU state of this FMU"), Continues},
+        case! {"set_fmu_state_foreign", Stepping, |f| f.set_state(foreign()), fmi2Error, Some("is not an FMU state of this FMI 2.0 FMU"), Continues},
         case! {"serialized_size_null_size", Stepping, |f| { let (_, mut st) = f.get_state(); let s = unsafe { fmi2SerializedFMUstateSize(f.c, st, null_mut()) }; f.free_state(&mut st); s }, fmi2Error, Some("argument size is NULL"), Continues},
         case! {"serialize_into_too_small_buffer", Stepping, |f| { let (_, mut st) = f.get_state(); let mut buf = [0 as fmi2Byte; 16]; let s = unsafe { fmi2SerializeFMUstate(f.c, st, buf.as_mut_ptr(), 16) }; f.free_state(&mut st); s }, fmi2Error, Some("size 16 is smaller than the serialized state"), Continues},
         case! {"deserialize_empty", Stepping, |f| deserialize_status(f, &[]), fmi2Error, Some("serialized state refused: empty: 0 bytes"), Continues},

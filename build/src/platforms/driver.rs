@@ -112,7 +112,7 @@ fn compile(platform: Platform, fmi: Fmi) -> Result<PathBuf> {
 fn experiment_args_for(fmi: Fmi) -> Vec<String> {
     let mut args = experiment_args();
     if fmi == Fmi::V3 {
-        args[0] = trilayer_fmu::interface::instantiation_token();
+        args[0] = trilayer_fmu::interface::instantiation_token().into();
     }
     args
 }
@@ -140,7 +140,11 @@ fn experiment_args() -> Vec<String> {
         .filter(|v| v.causality == Causality::Output && v.ty == VarType::Real)
         .map(|v| v.vr.to_string())
         .collect();
-    vec![variables::guid(), input.to_string(), outputs.join(",")]
+    vec![
+        variables::guid().into(),
+        input.to_string(),
+        outputs.join(","),
+    ]
 }
 
 /// Run the FMI 2.0 driver of `platform` on `library`; its standard output.

@@ -53,7 +53,7 @@ const ZIG_LINKER_SYMBOLS: [&str; 2] = ["__mh_dylib_header", "___dso_handle"];
 fn expected_exports() -> BTreeSet<String> {
     FMI2_CS_FUNCTION_NAMES
         .iter()
-        .chain(&FMI3_FUNCTION_NAMES)
+        .chain(FMI3_FUNCTION_NAMES)
         .map(|s| s.to_string())
         .collect()
 }

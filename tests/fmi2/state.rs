@@ -235,7 +235,7 @@ fn null_and_foreign_state_handles_are_refused() {
     );
     assert_eq!(
         a.last_message(),
-        "fmi2SetFMUstate: argument FMUstate is not an FMU state of this FMU (or was freed)"
+        "fmi2SetFMUstate: argument FMUstate is not an FMU state of this FMI 2.0 FMU (or was freed)"
     );
     // SAFETY: NULL pointer-to-handle is what is tested.
     let s = unsafe { trilayer_testkit::abi2::fmi2FreeFMUstate(a.c, null_mut()) };

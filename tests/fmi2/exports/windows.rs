@@ -47,16 +47,19 @@ unsafe fn export_names(base: *const u8) -> BTreeSet<String> {
 }
 
 #[test]
-fn dll_exports_exactly_the_34_fmi2_and_75_fmi3_functions() {
+fn dll_exports_exactly_the_fmi2_and_fmi3_functions() {
     let module = load();
     // SAFETY: `module` is the base of the image LoadLibraryW mapped.
     let exported = unsafe { export_names(module.cast::<u8>()) };
     let expected: BTreeSet<String> = FMI2_CS_FUNCTION_NAMES
         .iter()
-        .chain(&FMI3_FUNCTION_NAMES)
+        .chain(FMI3_FUNCTION_NAMES)
         .map(|s| s.to_string())
         .collect();
-    assert_eq!(expected.len(), 34 + 75);
+    assert_eq!(
+        expected.len(),
+        FMI2_CS_FUNCTION_NAMES.len() + FMI3_FUNCTION_NAMES.len()
+    );
     assert_eq!(exported, expected, "exported functions");
     // SAFETY: nothing from the library is used after this.
     assert_ne!(unsafe { FreeLibrary(module) }, 0);

@@ -1,5 +1,5 @@
-//! The built cdylib exports exactly the 34 functions of FMI 2.0 common + Co-Simulation and
-//! the 75 of FMI 3.0, and each resolves with dlsym (what FMPy and the FMI Library do).
+//! The built cdylib exports exactly the functions of FMI 2.0 common + Co-Simulation and of
+//! FMI 3.0 (`FMI2_CS_FUNCTION_NAMES`, `FMI3_FUNCTION_NAMES`), and each resolves with dlsym (what FMPy and the FMI Library do).
 //! `cargo test` links the tests against the rlib only, so the test first runs
 //! `cargo build --lib` (same profile, same target directory) to get the cdylib.
 //!
@@ -73,10 +73,15 @@ fn cdylib_exports_exactly_the_34_fmi2_and_75_fmi3_functions() {
         })
         .collect();
     let expected: BTreeSet<&str> = FMI2_CS_FUNCTION_NAMES
-        .into_iter()
+        .iter()
         .chain(FMI3_FUNCTION_NAMES)
+        .copied()
         .collect();
-    assert_eq!(expected.len(), 34 + 75);
+    // No name twice: every name is one export.
+    assert_eq!(
+        expected.len(),
+        FMI2_CS_FUNCTION_NAMES.len() + FMI3_FUNCTION_NAMES.len()
+    );
     assert_eq!(exported, expected, "exported functions");
 }
 
@@ -87,10 +92,7 @@ fn every_function_resolves_with_dlsym() {
     // SAFETY: dlopen of our own library; its initializers do nothing but Rust std setup.
     let handle = unsafe { libc::dlopen(path.as_ptr(), libc::RTLD_NOW | libc::RTLD_LOCAL) };
     assert!(!handle.is_null(), "dlopen failed");
-    for name in FMI2_CS_FUNCTION_NAMES
-        .into_iter()
-        .chain(FMI3_FUNCTION_NAMES)
-    {
+    for &name in FMI2_CS_FUNCTION_NAMES.iter().chain(FMI3_FUNCTION_NAMES) {
         let c = CString::new(name).expect("name");
         // SAFETY: `handle` is a live dlopen handle; `c` is NUL-terminated.
         let sym = unsafe { libc::dlsym(handle, c.as_ptr()) };

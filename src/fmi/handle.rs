@@ -3,24 +3,30 @@
 //! free, so that a pointer that is not ours, or one already freed and not reused, is refused
 //! instead of being used (a best-effort check: reading 8 bytes behind a wild pointer is all
 //! it can do). Each kind of object has its own magic number, so an FMI 2.0 component passed
-//! to an FMI 3.0 function (or a state passed as an instance) is refused too.
+//! to a function of the other version (or a state passed as an instance) is refused too.
 
 use std::ffi::c_void;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-/// A `T` behind the magic number `MAGIC`, as handed out by [`Tagged::into_raw`].
+/// A kind of object handed out as a [`Tagged`] pointer, with its magic number.
+pub trait Tag {
+    /// The magic number of this kind of object (one per kind and FMI version).
+    const MAGIC: u64;
+}
+
+/// A `T` behind its magic number [`Tag::MAGIC`], as handed out by [`Tagged::into_raw`].
 #[repr(C)]
-pub struct Tagged<T, const MAGIC: u64> {
+pub struct Tagged<T: Tag> {
     magic: u64,
     /// The object itself.
     pub value: T,
 }
 
-impl<T, const MAGIC: u64> Tagged<T, MAGIC> {
+impl<T: Tag> Tagged<T> {
     /// Moves `value` to the heap and returns the pointer the importer gets.
     pub fn into_raw(value: T) -> *mut c_void {
         Box::into_raw(Box::new(Self {
-            magic: MAGIC,
+            magic: T::MAGIC,
             value,
         })) as *mut c_void
     }
@@ -38,7 +44,7 @@ impl<T, const MAGIC: u64> Tagged<T, MAGIC> {
         // SAFETY: non-null and aligned; the caller promises readable memory, and the magic
         // number confirms it is one of ours before anything else is used.
         let h = unsafe { &mut *h };
-        (h.magic == MAGIC).then_some(h)
+        (h.magic == T::MAGIC).then_some(h)
     }
 
     /// Frees the object behind `p`; returns false (and does nothing) when [`Tagged::get`]
