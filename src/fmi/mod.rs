@@ -29,3 +29,60 @@ pub mod instance;
 pub mod logging;
 pub mod status;
 pub mod version;
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    /// The code of a Rust source line: everything before a `//` comment.
+    fn code(line: &str) -> &str {
+        line.split("//").next().unwrap_or("")
+    }
+
+    /// The lines of `text` whose code names `other` (`fmi3`, `Fmi3`, `FMI 3`, ...).
+    fn naming(text: &str, other: char) -> Vec<String> {
+        let needles = [format!("fmi{other}"), format!("fmi {other}")];
+        text.lines()
+            .filter(|l| {
+                let c = code(l).to_lowercase();
+                needles.iter().any(|n| c.contains(n.as_str()))
+            })
+            .map(str::to_owned)
+            .collect()
+    }
+
+    /// Each version's layer is written against the neutral core only: no code line of
+    /// src/fmi2/ names FMI 3 and none of src/fmi3/ names FMI 2 (comments that compare the
+    /// two standards may).
+    #[test]
+    fn neither_version_names_the_other() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mut found = Vec::new();
+        for (dir, other) in [("src/fmi2", '3'), ("src/fmi3", '2')] {
+            let entries = std::fs::read_dir(root.join(dir)).expect(dir);
+            let mut files = 0;
+            for entry in entries.flatten() {
+                let path = entry.path();
+                if path.extension().is_some_and(|e| e == "rs") {
+                    let text = std::fs::read_to_string(&path).expect("source");
+                    for line in naming(&text, other) {
+                        found.push(format!("{}: {line}", path.display()));
+                    }
+                    files += 1;
+                }
+            }
+            assert!(files >= 5, "{dir}: only {files} sources found");
+        }
+        assert!(found.is_empty(), "{}", found.join("\n"));
+    }
+
+    #[test]
+    fn the_scan_sees_code_and_skips_comments() {
+        let text = "use crate::fmi2::types; // fmi3 here is a comment\n/// FMI 3.0 differs\nlet s = \"FMI 3.0\";";
+        assert_eq!(naming(text, '3'), ["let s = \"FMI 3.0\";"]);
+        assert_eq!(
+            naming(text, '2'),
+            ["use crate::fmi2::types; // fmi3 here is a comment"]
+        );
+    }
+}

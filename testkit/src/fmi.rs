@@ -1,7 +1,10 @@
-//! The FMU through its C ABI exactly as an importer calls it (the `extern "C"` functions
-//! of `fmi2Functions.h`, declared in [`crate::abi2`]), with a recording logger that keeps every message
-//! together with the componentEnvironment it arrived with. The unsafe C calls are wrapped
-//! here once, each with its SAFETY argument, so that the tests read as plain Rust.
+//! The one FMI 2.0 driver of the tests, the benches and the fuzz harnesses: the FMU through
+//! its C ABI exactly as an importer calls it (the `extern "C"` functions of
+//! `fmi2Functions.h`, declared in [`crate::abi2`]), with a recording logger that keeps every
+//! message together with the componentEnvironment it arrived with and checks every call
+//! against the logger contract (an fmi2Status, a declared category, format "%s", a
+//! message). The unsafe C calls are wrapped here once, each with its SAFETY argument, so
+//! that the tests read as plain Rust.
 
 // FMU-state handles are passed to the FMU unchanged, which checks them (the tests pass
 // bad ones on purpose), so the wrappers taking one are safe functions.
@@ -12,6 +15,7 @@ use std::ptr::{null, null_mut};
 use std::sync::Mutex;
 
 use crate::abi2::*;
+use trilayer_fmu::interface::LOG_CATEGORIES;
 use trilayer_fmu::variables::by_name;
 
 use crate::logger::{self, SinkFn};
@@ -35,6 +39,8 @@ pub struct Record {
 pub struct Log {
     sink: SinkFn,
     pub records: Mutex<Vec<Record>>,
+    /// The first logger call that broke the logger contract, if any.
+    pub bad: Mutex<Option<String>>,
 }
 
 impl Default for Log {
@@ -42,8 +48,47 @@ impl Default for Log {
         Log {
             sink: record,
             records: Mutex::default(),
+            bad: Mutex::default(),
         }
     }
+}
+
+impl Log {
+    /// Number of logger calls so far.
+    pub fn count(&self) -> usize {
+        self.records.lock().map(|r| r.len()).unwrap_or(0)
+    }
+
+    /// The first contract violation of a logger call, if any.
+    pub fn violation(&self) -> Option<String> {
+        self.bad.lock().ok().and_then(|b| b.clone())
+    }
+
+    fn note(&self, what: String) {
+        if let Ok(mut bad) = self.bad.lock() {
+            bad.get_or_insert(what);
+        }
+    }
+}
+
+/// What the logger contract asks of one call, or why it was broken.
+fn contract(status: c_int, r: &Record) -> Result<(), String> {
+    if logger::status(status).is_none() {
+        return Err(format!("status {status} is not an fmi2Status"));
+    }
+    if [&r.instance, &r.category, &r.format, &r.message].contains(&&"<NULL>".to_string()) {
+        return Err("NULL string argument in a logger call".into());
+    }
+    if !LOG_CATEGORIES.iter().any(|(name, _)| *name == r.category) {
+        return Err(format!("undeclared log category {:?}", r.category));
+    }
+    if r.format != "%s" {
+        return Err(format!("format {:?} is not \"%s\"", r.format));
+    }
+    if r.message.is_empty() {
+        return Err("empty message".into());
+    }
+    Ok(())
 }
 
 fn owned(p: *const c_char) -> String {
@@ -78,6 +123,9 @@ extern "C" fn record(
     // SAFETY: the C logger calls this sink only through the `sink` field of a `Log`, with
     // that `Log`'s address as env; every test keeps the `Log` alive as long as the instance.
     let log = unsafe { &*(env as *const Log) };
+    if let Err(why) = contract(status, &record) {
+        log.note(why);
+    }
     if let Ok(mut records) = log.records.lock() {
         records.push(record);
     }
@@ -116,10 +164,13 @@ pub fn output_vrs() -> Vec<u32> {
         .collect()
 }
 
-/// One instance, driven through the C ABI; freed on drop.
+/// One instance (or a NULL one), driven through the C ABI; freed on drop.
 pub struct Fmu {
     pub c: fmi2Component,
     pub log: Box<Log>,
+    /// Whether the FMU got a logger (callbacks and a logger function): only then must an
+    /// fmi2Error come with a log line.
+    pub logs: bool,
 }
 
 // SAFETY: an FMI instance may be used from any thread as long as calls are not
@@ -161,7 +212,59 @@ impl Fmu {
             "fmi2Instantiate failed: {:?}",
             log.records.lock().map(|r| r.clone())
         );
-        Fmu { c, log }
+        Fmu { c, log, logs: true }
+    }
+
+    /// fmi2Instantiate with the given arguments, without callbacks (NULL) or with a NULL
+    /// logger if asked; `c` is NULL if it refused.
+    pub fn with(
+        name: &CStr,
+        ty: fmi2Type,
+        guid: &CStr,
+        with_callbacks: bool,
+        with_logger: bool,
+    ) -> Fmu {
+        let log = Box::new(Log::default());
+        let mut cb = callbacks(&log);
+        if !with_logger {
+            cb.logger = None;
+        }
+        let cb_ptr: *const fmi2CallbackFunctions = if with_callbacks { &cb } else { null() };
+        // SAFETY: strings are NUL-terminated and alive during the call; `cb` lives during
+        // the call (the FMU copies it) and the boxed log it points to lives as long as the
+        // instance (both are owned by the returned value).
+        let c = unsafe {
+            fmi2Instantiate(
+                name.as_ptr(),
+                ty,
+                guid.as_ptr(),
+                c"file:///tmp".as_ptr(),
+                cb_ptr,
+                fmi2False,
+                fmi2False,
+            )
+        };
+        Fmu {
+            c,
+            log,
+            logs: with_callbacks && with_logger,
+        }
+    }
+
+    /// A NULL instance: every call must answer fmi2Error without touching anything.
+    pub fn null() -> Fmu {
+        Fmu {
+            c: null_mut(),
+            log: Box::default(),
+            logs: false,
+        }
+    }
+
+    /// Panics if a logger call broke the logger contract.
+    pub fn check_log(&self, context: &str) {
+        if let Some(v) = self.log.violation() {
+            panic!("{context}: logger contract violated: {v}");
+        }
     }
 
     pub fn records(&self) -> Vec<Record> {
@@ -209,6 +312,22 @@ impl Fmu {
     pub fn exit_init(&self) -> fmi2Status {
         // SAFETY: `self.c` is a live instance.
         unsafe { fmi2ExitInitializationMode(self.c) }
+    }
+
+    /// setup(start 0, no stop) + enter + exit, stopping at the first status that is not
+    /// OK; the status of the last call made.
+    pub fn try_init(&self) -> fmi2Status {
+        for s in [Fmu::setup_default, Fmu::enter_init, Fmu::exit_init] {
+            let status = s(self);
+            if status != fmi2OK {
+                return status;
+            }
+        }
+        fmi2OK
+    }
+
+    fn setup_default(&self) -> fmi2Status {
+        self.setup(None, 0.0, None)
     }
 
     /// setup(start 0, no stop) + enter + exit, asserting OK.
@@ -307,6 +426,12 @@ impl Fmu {
         }
     }
 
+    /// fmi2LastSuccessfulTime, or None if refused.
+    pub fn time(&self) -> Option<f64> {
+        let (s, t) = self.last_successful_time();
+        (s == fmi2OK).then_some(t)
+    }
+
     pub fn last_successful_time(&self) -> (fmi2Status, f64) {
         let mut t = f64::NAN;
         // SAFETY: `t` is writable.
@@ -319,6 +444,12 @@ impl Fmu {
         // SAFETY: `st` is a writable NULL handle.
         let s = unsafe { fmi2GetFMUstate(self.c, &mut st) };
         (s, st)
+    }
+
+    /// fmi2GetFMUstate into `*st` (NULL allocates, a state is overwritten).
+    pub fn get_state_into(&self, st: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: `st` points to NULL or to a state from this library (the FMU checks).
+        unsafe { fmi2GetFMUstate(self.c, st) }
     }
 
     pub fn set_state(&self, st: fmi2FMUstate) -> fmi2Status {
@@ -345,15 +476,17 @@ impl Fmu {
         (s, bytes)
     }
 
+    /// Size query + serialize; None if either refused.
+    pub fn try_serialize(&self, st: fmi2FMUstate) -> Option<Vec<u8>> {
+        let (s, bytes) = self.serialize(st);
+        (s == fmi2OK).then_some(bytes)
+    }
+
     /// DeSerialize into `*st` (NULL allocates).
     pub fn deserialize(&self, bytes: &[u8], st: &mut fmi2FMUstate) -> fmi2Status {
-        let ptr = if bytes.is_empty() {
-            null()
-        } else {
-            bytes.as_ptr() as *const fmi2Byte
-        };
-        // SAFETY: `ptr` holds bytes.len() bytes (or is NULL with length 0).
-        unsafe { fmi2DeSerializeFMUstate(self.c, ptr, bytes.len(), st) }
+        // SAFETY: `bytes` holds bytes.len() bytes (a dangling non-NULL pointer when empty,
+        // which the FMU must not read); `st` points to NULL or a live state.
+        unsafe { fmi2DeSerializeFMUstate(self.c, bytes.as_ptr().cast(), bytes.len(), st) }
     }
 
     pub fn outputs(&self) -> Vec<f64> {

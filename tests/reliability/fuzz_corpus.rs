@@ -179,12 +179,12 @@ fn write_seed_corpus() {
 
     // fmu_state: raw, mutated (fixed frame), mutated (broken frame), framed payload.
     let good = {
-        let f = harness::Instance::new();
-        assert_eq!(f.init(), harness_ok());
+        let f = harness::Fmu::new("fuzz");
+        assert_eq!(f.try_init(), harness_ok());
         assert_eq!(f.do_step(0.0, 1e-3), harness_ok());
         let mut st = std::ptr::null_mut();
-        assert_eq!(f.get_state(&mut st), harness_ok());
-        let bytes = f.serialize(st).expect("serialize");
+        assert_eq!(f.get_state_into(&mut st), harness_ok());
+        let bytes = f.try_serialize(st).expect("serialize");
         assert_eq!(f.free_state(&mut st), harness_ok());
         bytes
     };

@@ -16,14 +16,12 @@
 //!   in `op_one`); every call must return a status below fmi2Fatal, every fmi2Error on a live
 //!   instance with a logger must be explained by a log line, every logger call must keep
 //!   the logger contract, and nothing may leak.
-mod driver;
-
 use std::ffi::CStr;
 use std::ptr::null_mut;
 
 use crate::abi2::fmi2Status::{self, *};
 use crate::abi2::*;
-pub use driver::*;
+pub use crate::fmi::{bits, guid, output_vrs, Fmu};
 use trilayer_fmu::fnv::fnv1a64;
 use trilayer_fmu::variables::{variables, Start};
 
@@ -96,13 +94,13 @@ fn candidate(good: &[u8], data: &[u8]) -> Vec<u8> {
 fn good_state() -> &'static (Vec<u8>, Vec<u64>) {
     static GOOD: std::sync::OnceLock<(Vec<u8>, Vec<u64>)> = std::sync::OnceLock::new();
     GOOD.get_or_init(|| {
-        let f = Instance::new();
+        let f = Fmu::new("fuzz");
         assert!(!f.c.is_null(), "instantiate");
-        assert_eq!(f.init(), fmi2OK);
+        assert_eq!(f.try_init(), fmi2OK);
         assert_eq!(f.do_step(0.0, 1e-3), fmi2OK);
         let mut saved = null_mut();
-        assert_eq!(f.get_state(&mut saved), fmi2OK);
-        let good = f.serialize(saved).expect("serialize a real state");
+        assert_eq!(f.get_state_into(&mut saved), fmi2OK);
+        let good = f.try_serialize(saved).expect("serialize a real state");
         assert_eq!(f.free_state(&mut saved), fmi2OK);
         assert_eq!(f.do_step(1e-3, 1e-3), fmi2OK);
         (good, bits(&f.get_real(&output_vrs()).1))
@@ -112,7 +110,7 @@ fn good_state() -> &'static (Vec<u8>, Vec<u64>) {
 /// Target (a). See the module documentation.
 pub fn fmu_state(data: &[u8]) {
     let (good, reference) = good_state();
-    let f = Instance::new();
+    let f = Fmu::new("fuzz");
     assert!(!f.c.is_null(), "instantiate");
     let mut saved = null_mut();
     assert_eq!(f.deserialize(good, &mut saved), fmi2OK);
@@ -124,10 +122,10 @@ pub fn fmu_state(data: &[u8]) {
         null_mut()
     } else {
         let mut s = null_mut();
-        assert_eq!(f.get_state(&mut s), fmi2OK);
+        assert_eq!(f.get_state_into(&mut s), fmi2OK);
         s
     };
-    let before = f.sink.count.get();
+    let before = f.log.count();
     let status = f.deserialize(&bytes, &mut st);
     match status {
         fmi2OK => {
@@ -138,14 +136,14 @@ pub fn fmu_state(data: &[u8]) {
             for s in [
                 f.do_step(t, 1e-3),
                 f.get_real(&output_vrs()).0,
-                f.serialize(st).map_or(fmi2Error, |_| fmi2OK),
+                f.try_serialize(st).map_or(fmi2Error, |_| fmi2OK),
             ] {
                 assert!(s < fmi2Fatal, "an accepted state led to {s:?}");
             }
         }
         fmi2Error => {
-            assert!(f.sink.count.get() > before, "fmi2Error without a log line");
-            let last = f.sink.last.borrow().clone();
+            assert!(f.log.count() > before, "fmi2Error without a log line");
+            let last = f.last_message();
             assert!(
                 last.starts_with("fmi2DeSerializeFMUstate: serialized state refused: "),
                 "{last}"
@@ -258,20 +256,20 @@ fn real_value(b: &mut Bytes, vr: u32) -> f64 {
 const STATES: usize = 4;
 
 struct Machine {
-    fmus: [Instance; 2],
+    fmus: [Fmu; 2],
     states: [fmi2FMUstate; STATES],
     buffer: Vec<u8>,
     steps: u32,
 }
 
 /// Every call's checks: below fatal, and an error on a live, logging instance is logged.
-fn checked(f: &Instance, what: &str, call: impl FnOnce() -> fmi2Status) -> fmi2Status {
-    let before = f.sink.count.get();
+fn checked(f: &Fmu, what: &str, call: impl FnOnce() -> fmi2Status) -> fmi2Status {
+    let before = f.log.count();
     let s = call();
     assert!(s < fmi2Fatal, "{what} returned {s:?}");
     if s == fmi2Error && !f.c.is_null() && f.logs {
         assert!(
-            f.sink.count.get() > before,
+            f.log.count() > before,
             "{what}: fmi2Error without a log line"
         );
     }
@@ -286,7 +284,7 @@ const MAX_STEPS: u32 = 12;
 /// Target (b). See the module documentation and the opcode list in the body.
 pub fn call_sequence(data: &[u8]) {
     let mut m = Machine {
-        fmus: [Instance::null(), Instance::null()],
+        fmus: [Fmu::null(), Fmu::null()],
         states: [null_mut(); STATES],
         buffer: Vec::new(),
         steps: 0,
@@ -305,7 +303,7 @@ pub fn call_sequence(data: &[u8]) {
     let f = match keeper {
         Some(k) => &m.fmus[k],
         None => {
-            fresh = Instance::new();
+            fresh = Fmu::new("fuzz");
             &fresh
         }
     };
@@ -340,10 +338,10 @@ fn op_one(m: &mut Machine, b: &mut Bytes, op: u8, slot: usize) {
             let with_cb = (v >> 7) == 0 || b.u8().is_multiple_of(2);
             let with_logger = !b.u8().is_multiple_of(4);
             // The old instance is freed first (Drop), as an importer frees before reuse.
-            m.fmus[slot] = Instance::null();
-            m.fmus[slot] = Instance::with(name, ty, &g, with_cb, with_logger);
+            m.fmus[slot] = Fmu::null();
+            m.fmus[slot] = Fmu::with(name, ty, &g, with_cb, with_logger);
         }
-        1 => m.fmus[slot] = Instance::null(),
+        1 => m.fmus[slot] = Fmu::null(),
         2 => {
             let tol_on = b.u8();
             let tol = real_value(b, 0);
@@ -449,7 +447,7 @@ fn op_one(m: &mut Machine, b: &mut Bytes, op: u8, slot: usize) {
         16 => {
             let f = &m.fmus[slot];
             let st = &mut m.states[k];
-            checked(f, "fmi2GetFMUstate", || f.get_state(st));
+            checked(f, "fmi2GetFMUstate", || f.get_state_into(st));
         }
         17 => {
             let f = &m.fmus[slot];
@@ -464,7 +462,7 @@ fn op_one(m: &mut Machine, b: &mut Bytes, op: u8, slot: usize) {
         19 => {
             let f = &m.fmus[slot];
             let st = m.states[k];
-            if let Some(bytes) = f.serialize(st) {
+            if let Some(bytes) = f.try_serialize(st) {
                 m.buffer = bytes;
             }
             f.check_log("serialize");
