@@ -108,7 +108,7 @@
   </UnitDefinitions>
   <LogCategories>
     <Category name="logStatusWarning" description="Warnings: a material law evaluated beyond its characterized range (once per law and run)"/>
-    <Category name="logStatusDiscard" description="Communication steps the solver could not complete (fmi2Discard), with the last successful time"/>
+    <Category name="logStatusDiscard" description="Communication steps the solver could not complete (status Discard), with the last successful time"/>
     <Category name="logStatusError" description="Errors: illegal call sequences, bad arguments, invalid parameters (always logged)"/>
     <Category name="logStatusFatal" description="Fatal errors: internal failures caught at the C boundary (always logged)"/>
     <Category name="logSolver" description="Solver statistics per communication step"/>
