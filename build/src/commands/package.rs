@@ -141,13 +141,13 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
     let folders: Vec<Platform> = platforms.to_vec();
     let html3 = docs::index_html_fmi3(
         &DEFAULT_EXPERIMENT,
-        &trilayer_fmu::interface::instantiation_token(),
+        trilayer_fmu::interface::instantiation_token(),
         VERSION,
         &docs::platform_rows_fmi3(&folders),
     );
     let html = docs::index_html(
         &DEFAULT_EXPERIMENT,
-        &variables::guid(),
+        variables::guid(),
         VERSION,
         &docs::platform_rows(&folders),
     );
