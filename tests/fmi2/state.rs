@@ -8,8 +8,17 @@ use std::ptr::null_mut;
 use trilayer_testkit::abi2::*;
 use trilayer_testkit::fmi::*;
 
+/// U before step `k`: a sine sampled per step, but held at one value over steps 3..12, which
+/// spans every save point of these tests (after steps 3 and 5). A new input value makes the
+/// integrator start afresh at the step, so with a varying input nothing of its history
+/// crosses a communication point, and an FMU state that forgot part of it would still
+/// replay bit for bit; over the constant stretch the history carries on and must be saved.
 fn u_at(k: usize) -> f64 {
-    (k as f64 * 0.37).sin()
+    if (3..12).contains(&k) {
+        0.8
+    } else {
+        (k as f64 * 0.37).sin()
+    }
 }
 
 /// `n` steps of 0.02 s from step index `k0`, with U(k) set before each step.

@@ -8,6 +8,7 @@ when it could not install a toolchain, which it reports, and never with CI=true)
 import os
 import zipfile
 
+import pytest
 from fmpy import supported_platforms
 from fmpy.validation import validate_fmu
 
@@ -31,8 +32,12 @@ def test_fmpy_supports_every_packaged_platform(fmu_path):
 
 
 def test_in_ci_every_platform_is_packaged():
-    if os.environ.get("CI") == "true":
-        assert expected_platforms() == ALL
+    if os.environ.get("CI") != "true":
+        pytest.skip(
+            "not in CI (CI is not 'true'): a local `cargo fmu test` may package fewer "
+            f"platforms; it packaged {', '.join(expected_platforms())}"
+        )
+    assert expected_platforms() == ALL
 
 
 def test_fmpy_validates_the_multi_platform_fmu(fmu_path):
