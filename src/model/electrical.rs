@@ -18,7 +18,7 @@ pub struct Line {
     pub cap: f64,
     /// SPE conductance of one cell, 1/R_S,i = σ_S·b·(L/n)/h_S.
     pub g_s: f64,
-    /// h_P·b/d_i of rail piece i: conductance = rail_geom_i / (1/σ_top + 1/σ_bot).
+    /// h_P·b/d_i of rail piece i: conductance = rail_geom_i · σ_top σ_bot/(σ_top + σ_bot).
     pub rail_geom: Vec<f64>,
     /// Seed table of the inversion, uniform in Q over the window [q_first, q_last]:
     /// nodes u_k = u(q_first + k·dq) and slopes du/dQ there (cubic Hermite seed).
@@ -277,11 +277,12 @@ impl Line {
         for i in 0..n {
             let (u, du, d2u) = self.cell_voltage(laws, q[i]);
             let lv = laws.at_cell(u);
-            // R_rail,i = d_i/(h_P b)·(1/σ_top + 1/σ_bot), both electrodes in series.
-            let rho = 1.0 / lv.sigma_top + 1.0 / lv.sigma_bot;
+            // R_rail,i = d_i/(h_P b)·(1/σ_top + 1/σ_bot), both electrodes in series:
+            // G = geom σ_t σ_b/(σ_t + σ_b), one division instead of three.
+            let (st, sb) = (lv.sigma_top, lv.sigma_bot);
             (self.u[i], self.du_dq[i], self.d2u_dq2[i]) = (u, du, d2u);
             self.lv[i] = lv;
-            self.g_rail[i] = self.rail_geom[i] / rho;
+            self.g_rail[i] = self.rail_geom[i] * (st * sb) / (st + sb);
         }
         // KCL at node i: −G_i v_{i−1} + (G_i + g_s + G_{i+1}) v_i − G_{i+1} v_{i+1} = g_s u_i.
         let gs = self.g_s;
@@ -310,12 +311,14 @@ impl Line {
         self.i_rail[0]
     }
 
-    /// Joule power Σ R_S i_i² + Σ R_rail,i I_i² of the last `eval`.
+    /// Joule power Σ R_S i_i² + Σ R_rail,i I_i² of the last `eval`, each R I² written as
+    /// current times voltage drop (i_i (v_i − u_i), I_i (v_{i−1} − v_i)): no division.
     pub fn joule_power(&self) -> f64 {
         let mut p = 0.0;
+        let mut prev = self.u_in;
         for i in 0..self.n {
-            p += self.i_cell[i] * self.i_cell[i] / self.g_s
-                + self.i_rail[i] * self.i_rail[i] / self.g_rail[i];
+            p += self.i_cell[i] * (self.v[i] - self.u[i]) + self.i_rail[i] * (prev - self.v[i]);
+            prev = self.v[i];
         }
         p
     }
@@ -354,9 +357,10 @@ impl Line {
             let lv = &mut self.lv[m];
             let (dst, dsb, d2ep) = laws.cell_jacobian(self.u[m]);
             (lv.dsigma_top, lv.dsigma_bot, lv.d2e_p) = (dst, dsb, d2ep);
-            let rho = 1.0 / lv.sigma_top + 1.0 / lv.sigma_bot;
-            let drho = -dst / (lv.sigma_top * lv.sigma_top) - dsb / (lv.sigma_bot * lv.sigma_bot);
-            self.dg_rail[m] = -self.g_rail[m] * drho / rho;
+            // G = geom σ_t σ_b/(σ_t + σ_b): G' = geom (σ_t' σ_b² + σ_b' σ_t²)/(σ_t + σ_b)².
+            let (st, sb) = (lv.sigma_top, lv.sigma_bot);
+            let sum = st + sb;
+            self.dg_rail[m] = self.rail_geom[m] * (dst * sb * sb + dsb * st * st) / (sum * sum);
             self.di[m] = self.dg_rail[m] * (prev - self.v[m]);
             prev = self.v[m];
         }

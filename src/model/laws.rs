@@ -33,11 +33,14 @@ impl ClampEvents {
 #[derive(Clone, Debug, PartialEq)]
 pub struct ClampedPoly {
     coeffs: [f64; 7],
-    /// Coefficients of p' and p'' (zero-padded), for the Estrin evaluation in `raw`.
+    /// Coefficients of p' and p'' (zero-padded).
     d1: [f64; 7],
     d2: [f64; 7],
     abs_coeffs: [f64; 7],
     len: usize,
+    /// Degree ≤ 3 (σ and E_P): evaluated by Horner on four coefficients instead of the
+    /// degree-6 Estrin scheme, the same polynomial with half the operations.
+    cubic: bool,
     lo: f64,
     hi: f64,
 }
@@ -62,40 +65,52 @@ impl ClampedPoly {
             d2,
             abs_coeffs,
             len,
+            cubic: len <= 4,
             lo,
             hi,
         }
     }
 
+    /// The polynomial `c` (one of `coeffs`, `d1`, `d2`) at `a`.
+    #[inline(always)]
+    fn poly(&self, c: &[f64; 7], a: f64) -> f64 {
+        if self.cubic {
+            ((c[3] * a + c[2]) * a + c[1]) * a + c[0]
+        } else {
+            let a2 = a * a;
+            estrin(c, a, a2, a2 * a2)
+        }
+    }
+
     /// Polynomial value, first and second derivative at `a` (no clamping).
     ///
-    /// Estrin's scheme on the zero-padded degree-6 coefficients: the three polynomials
-    /// share a, a², a⁴ and evaluate in parallel with a dependency depth of 3 instead of
-    /// Horner's 6 (this sits inside the secant-law Newton loop of every cell, every RHS).
+    /// Horner for a cubic, else Estrin's scheme on the zero-padded degree-6 coefficients
+    /// (depth 3 instead of Horner's 6).
     #[inline]
     pub fn raw(&self, a: f64) -> (f64, f64, f64) {
-        let a2 = a * a;
-        let a4 = a2 * a2;
-        let e = |c: &[f64; 7]| estrin(c, a, a2, a4);
-        (e(&self.coeffs), e(&self.d1), e(&self.d2))
+        (
+            self.poly(&self.coeffs, a),
+            self.poly(&self.d1, a),
+            self.poly(&self.d2, a),
+        )
     }
 
     /// Value and first derivative w.r.t. the argument, clamped (as `eval`, without p'').
     #[inline]
     pub fn eval1(&self, a: f64) -> (f64, f64) {
         let ac = a.clamp(self.lo, self.hi);
-        let a2 = ac * ac;
-        let a4 = a2 * a2;
-        let e = |c: &[f64; 7]| estrin(c, ac, a2, a4);
-        let d = if ac == a { e(&self.d1) } else { 0.0 };
-        (e(&self.coeffs), d)
+        let d = if ac == a {
+            self.poly(&self.d1, ac)
+        } else {
+            0.0
+        };
+        (self.poly(&self.coeffs, ac), d)
     }
 
     /// Value at `a`, clamped (the same bits as `eval(a).0` and `eval1(a).0`).
     #[inline]
     pub fn value(&self, a: f64) -> f64 {
-        let ac = a.clamp(self.lo, self.hi);
-        estrin(&self.coeffs, ac, ac * ac, (ac * ac) * (ac * ac))
+        self.poly(&self.coeffs, a.clamp(self.lo, self.hi))
     }
 
     /// First derivative at `a` (0 beyond the range; the same bits as `eval1(a).1`).
@@ -103,7 +118,7 @@ impl ClampedPoly {
     pub fn slope(&self, a: f64) -> f64 {
         let ac = a.clamp(self.lo, self.hi);
         if ac == a {
-            estrin(&self.d1, ac, ac * ac, (ac * ac) * (ac * ac))
+            self.poly(&self.d1, ac)
         } else {
             0.0
         }
@@ -115,7 +130,7 @@ impl ClampedPoly {
         if a < self.lo || a > self.hi {
             0.0
         } else {
-            estrin(&self.d2, a, a * a, (a * a) * (a * a))
+            self.poly(&self.d2, a)
         }
     }
 

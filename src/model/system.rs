@@ -59,9 +59,10 @@ pub struct Actuator {
     pub(super) constants: Constants,
     pub(super) input: Input,
     pub(super) events: ClampEvents,
-    /// EI(u) = ei_slope·E_P(u) + ei_const (eq. 5, linear in E_P).
-    pub(super) ei_slope: f64,
-    pub(super) ei_const: f64,
+    /// k = EI/(L/n) = k_slope·E_P + k_const: EI(u) = ei_slope·E_P(u) + ei_const is linear
+    /// in E_P (eq. 5); the divisions by L/n are done once.
+    pub(super) k_slope: f64,
+    pub(super) k_const: f64,
     /// Segment length L/n.
     pub(super) seg: f64,
     /// M_i = moment_coef · E_P(u_i) · Q_i, moment_coef = α (h_S + h_P)/(2 L/n) (eq. 5).
@@ -187,8 +188,8 @@ impl Actuator {
             constants,
             input: Input::default(),
             events: ClampEvents::default(),
-            ei_slope,
-            ei_const,
+            k_slope: ei_slope / seg,
+            k_const: ei_const / seg,
             seg,
             beta,
             u_in: 0.0,
@@ -347,13 +348,13 @@ impl Actuator {
         let (u, lvs, du_dq) = (&self.line.u[..n], &self.line.lv[..n], &self.line.du_dq[..n]);
         let (k, dk) = (&mut self.k[..n], &mut self.dk[..n]);
         let (c, m_act, dm) = (&mut self.c[..n], &mut self.m_act[..n], &mut self.dm[..n]);
-        let ks = self.ei_slope / self.seg;
+        let ks = self.k_slope;
         for i in 0..n {
             events.merge(self.laws.events_at(u[i]));
             let lv = &lvs[i];
             let du = du_dq[i];
             // k_i = EI(u_i)/(L/n); EI is linear in E_P.
-            k[i] = (self.ei_slope * lv.e_p + self.ei_const) / self.seg;
+            k[i] = ks * lv.e_p + self.k_const;
             dk[i] = ks * lv.de_p * du;
             c[i] = self.beta * k[i];
             // Eq. 5, bottom-left term.

@@ -55,7 +55,7 @@ impl Actuator {
         }
         self.line.prepare_jacobian(&self.laws);
         // d²k_i/dQ_i², for the energy rows: E_P'' enters the Jacobian only.
-        let ks = self.ei_slope / self.seg;
+        let ks = self.k_slope;
         for i in 0..n {
             let (lv, du) = (&self.line.lv[i], self.line.du_dq[i]);
             self.d2k[i] = ks * (lv.d2e_p * du * du + lv.de_p * self.line.d2u_dq2[i]);
