@@ -25,6 +25,11 @@
 //! its 4 communication points, so the grid's error is also given at those points);
 //! `-- patterns all-points` also gives the grid's error at all 2000 points against an rtol
 //! 1e-12 run of the grid.
+//!
+//! `cargo bench --bench simulation -- eigenvalues [n ...]` prints the eigenvalues of the
+//! Jacobian at rest (initial state, U = 0) for n = 5, 20, 50 (or the n given), split into
+//! the line's block and the chain's (the Jacobian is block lower triangular, so these are
+//! all of them but the 7 zeros of the energy quadratures).
 
 use std::time::Instant;
 
@@ -381,9 +386,60 @@ fn patterns(ns: &[usize]) {
     }
 }
 
+/// Eigenvalues of the Jacobian's diagonal blocks at rest (module doc).
+fn eigenvalues(ns: &[usize]) {
+    println!("Eigenvalues (1/s) of the Jacobian at rest (initial state, U = 0)");
+    println!("| n | line: fastest, slowest | chain: first mode | chain: other modes in (−1e3, 0) | chain: stiff modes (< −1e3) | fastest stiff |");
+    println!("|---|---|---|---|---|---|");
+    for &n in ns {
+        let mut act = Actuator::new(Params {
+            n,
+            ..Params::default()
+        })
+        .expect("valid");
+        let mut y = vec![0.0; act.dim()];
+        act.initial_state(&mut y);
+        let mut jac = nalgebra::DMatrix::zeros(1, 1);
+        act.dense_jacobian(0.0, &y, &mut jac);
+        let eig = |r: std::ops::Range<usize>| {
+            let m = jac.view((r.start, r.start), (r.len(), r.len())).clone_owned();
+            let mut e: Vec<_> = m.complex_eigenvalues().iter().copied().collect();
+            e.sort_by(|a, b| b.re.total_cmp(&a.re));
+            e
+        };
+        let line = eig(0..n);
+        let chain = eig(n..3 * n);
+        let slow = chain[0];
+        // Past the first mode's pair; repeated eigenvalues may come with rounding-level
+        // imaginary parts.
+        let moderate: Vec<_> = chain[2..].iter().filter(|z| z.re > -1e3).collect();
+        let stiff: Vec<_> = chain.iter().filter(|z| z.re <= -1e3).collect();
+        let range = |v: &[&nalgebra::Complex<f64>]| match (v.first(), v.last()) {
+            (Some(a), Some(b)) => format!("{} in [{:.2e}, {:.2e}]", v.len(), b.re, a.re),
+            _ => "0".to_string(),
+        };
+        println!(
+            "| {n} | {:.3e}, {:.3e} | {:.3e} ± {:.3e}i | {} | {} | {:.2e} |",
+            line[line.len() - 1].re,
+            line[0].re,
+            slow.re,
+            slow.im.abs(),
+            range(&moderate),
+            range(&stiff),
+            chain[chain.len() - 1].re
+        );
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    if let Some(i) = args.iter().position(|a| a == "patterns") {
+    if let Some(i) = args.iter().position(|a| a == "eigenvalues") {
+        let ns: Vec<usize> = args[i + 1..]
+            .iter()
+            .filter_map(|a| a.parse().ok())
+            .collect();
+        eigenvalues(if ns.is_empty() { &[5, 20, 50] } else { &ns });
+    } else if let Some(i) = args.iter().position(|a| a == "patterns") {
         let ns: Vec<usize> = args[i + 1..]
             .iter()
             .filter_map(|a| a.parse().ok())
