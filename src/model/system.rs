@@ -283,14 +283,14 @@ impl Actuator {
     /// norm weighs every block alike:
     /// - Q_i: C_cell(0)·1.5 V, the charge of a cell at the edge of the fitted range;
     /// - θ_i: 0.01 rad (`atol = rtol/100` on the angles, which kept the global error within rtol
-    ///   in the method comparison of `src/solver/rodas4.rs`);
+    ///   in the method comparison of docs/solver.md);
     /// - θ̇_i: 0.01 rad · ω₁, but never below 1e-13 rad/s: θ̈ carries ≈ 1e-11 rad/s² of
     ///   rounding noise near equilibrium (inertia 1e-13 kg·m² against moments 1e-8 N·m), and
     ///   an atol at that noise stalls step control (seen in an independent scipy run of this
     ///   model); Rodas4's error estimate sees the noise times the step (≈ 1e-14 rad/s at the
     ///   1 ms steps of an rtol 1e-12 run). With ω₁ ≈ 66 rad/s the floor bites below rtol
     ///   ≈ 1.5e-13. A floor of 1e-10 rad/s bit below 1.5e-10, so the rtol 1e-10 run and the
-    ///   1e-12 reference of the work-precision table (src/solver/rodas4.rs) shared one θ̇
+    ///   1e-12 reference of the work-precision table (docs/solver.md) shared one θ̇
     ///   atol, and E_kin missed rtol there (2.7e-10; 7.5e-11 with 1e-13);
     /// - W_in, W_joule, E_el: n·C_cell(0)·(1.5 V)² (≈ 8e-4 J by default);
     /// - W_act, W_ext, W_damp, W_mod: EI(0)/L·(1 rad)² (≈ 1.5e-9 J), the elastic energy scale

@@ -14,9 +14,7 @@
 //! y1 (k_6) is the error the step-size controller holds below the tolerance.
 //!
 //! That estimate controls y1, not the interior: on stiff problems the extension loses an
-//! order (measured on Prothero–Robinson, λ = −1e5: midpoint error 3.7e-4 for h = 0.4
-//! against 1.4e-7 at the step end), and a step the estimate allows can be seconds long
-//! there. So the extension has its own error check before an output point is read from a
+//! order (docs/solver.md), and a step the estimate allows can be seconds long there. So the extension has its own error check before an output point is read from a
 //! step: its distance to the cubic Hermite interpolant of (y0, f0, y1, f1) — another
 //! interpolant of the same order, with f1 = f(t0 + h, y1) (one evaluation, which the next
 //! step start repeats) — at θ = ¼, ½, ¾, in the step's error norm. Above 1 the step is not
@@ -28,34 +26,10 @@
 //! change calls through `Rodas4::notify_discontinuity`).
 //!
 //! The distance of two interpolants measures the error of the worse one, and for a stiff
-//! component either may be the poor one: the extension loses an order (above), and the
-//! Hermite slopes h·f amplify the state's own error by h·|λ|. On the trilayer at n = 50
-//! the check fails mostly in θ̇_n (the rate of the half-length tip element, the chain's
-//! fastest mode), and each failure throws a step away: the 0.01 s grid takes 2004 steps
-//! against 1375 for 4 do_steps. Whether the check rejects
-//! good output was measured by dividing its distance by a tolerance before the `≤ 1` test
-//! (`cargo bench --bench simulation -- patterns`, default experiment, rtol 1e-6, error
-//! against rtol 1e-12 runs of the same pattern, sampled every 0.1 s and at the four
-//! communication points 5, 10, 15, 20 s of the 4-do_step run):
-//!
-//! | n = 50, 2000 × 0.01 s     | steps | RHS   | error, 0.1 s | error, 5 s points |
-//! |---------------------------|-------|-------|--------------|-------------------|
-//! | tolerance 1 (this check)  | 2004  | 12949 | 1.21e-7      | 5.90e-8           |
-//! | tolerance 2               | 1827  | 11778 | 2.13e-7      | 5.97e-8           |
-//! | tolerance 4               | 1598  | 10302 | 2.05e-7      | 1.02e-7           |
-//! | tolerance 8               | 1526  | 9816  | 2.84e-7      | 1.34e-7           |
-//! | no check                  | 1356  | 8235  | 8.97e-7      | 8.92e-7           |
-//! | 4 do_steps (no extension) | 1375  | 8349  | –            | 3.18e-7           |
-//!
-//! Without the check the error grows 7× (to 0.9·rtol, in W_act, E_pot, E_el; even before
-//! the first landing θ_tip's error is 13× that with it): the check does real work. A
-//! tolerance of 4 would be as accurate as the 4-do_step run at its points for 1.16× its
-//! steps, but it lets the stiff extension error through where it matters: Prothero–Robinson
-//! at λ = −1e5, rtol 1e-4 (tests/solver/look_ahead.rs, bound 2·rtol) then reports 5.3e-4
-//! from the extension (2.5e-4 with tolerance 2), against 2.0e-9 when landing. At n = 5 the check decides nothing here (1300
-//! steps with it, with tolerance 8 and without). A check that tells a poor Hermite slope
-//! from a poor extension (one that does not amplify the stiff components' error by h·|λ|)
-//! is what would let the n = 50 grid keep its long steps.
+//! component either may be the poor one (the Hermite slopes h·f amplify a stiff
+//! component's error by h·|λ|): on the n = 50 grid the check throws steps away, mostly in
+//! θ̇_n. It stays at tolerance 1 because looser ones let the stiff extension error through
+//! on Prothero–Robinson; the measured trade-off is in docs/solver.md ("Look-ahead").
 
 use super::rodas4::Rodas4;
 use super::roots::nth_root;

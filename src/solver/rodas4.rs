@@ -13,7 +13,7 @@
 //! Work per step: 6 evaluations of `f` (one at the step start, five in stages 2–6),
 //! one Jacobian, one factorization, six solves. A rejected step reuses `f(t, y)` and `J`.
 //!
-//! Work-precision on the trilayer model: see the doc comment of [`Rodas4`].
+//! Work-precision on the trilayer model and the tuning of the constants: docs/solver.md.
 
 use super::look_ahead::Continuation;
 use super::roots::{fourth_root, nth_root};
@@ -55,28 +55,19 @@ const C63: f64 = -0.315_215_943_287_437_1e2;
 const C64: f64 = 0.163_193_054_312_313_6e2;
 const C65: f64 = -0.605_881_823_883_405_4e1;
 
-/// Safety factor of the step-size controller (RADAU5: 0.9). 0.8 here: once steps are no
-/// longer cut at communication points (look_ahead.rs) they grow to what the error
-/// estimate allows, and with 0.9 the work-precision run of the default experiment
-/// (`cargo bench --bench simulation -- work-precision`) then missed rtol at 1e-7 (error
-/// 1.01e-7, in E_kin, whose error follows the θ̇ atol); 0.85 gave 1.8e-7 there; 0.8 keeps
-/// every row at or below 0.53·rtol for 14 % more steps than 0.9 (1300 vs 1140 at 1e-6).
+/// Safety factor of the step-size controller (RADAU5: 0.9). 0.8 keeps the global error
+/// below rtol at every rtol of the work-precision table (docs/solver.md, "Tuning").
 const SAFETY: f64 = 0.8;
 /// Limits of the step-size ratio h_new/h (RADAU5 ~[0.2, 8]; SUNDIALS ~[0.1?, 10]).
 const RATIO_MIN: f64 = 0.2;
 const RATIO_MAX: f64 = 6.0;
-// No "keep h" band: RADAU5 keeps h for ratios h_new/h in [1.0, 1.2] so that its
-// factorization can be reused; Rodas4 takes a fresh Jacobian, and so a fresh
-// factorization, at every step, and the band only costs steps: measured on the default
-// experiment, [1.0, 1.2] took 5 % more steps at rtol 1e-6 (1366 vs 1293) and 11 % at
-// 1e-10 (19902 vs 17937) for the same error. A method that reuses its factorization (a
-// W-method) would add the band back in `accept`.
+// No "keep h" band (RADAU5's [1.0, 1.2]): Rodas4 factorizes at every step anyway, and
+// the band only costs steps (docs/solver.md, "Tuning").
 /// A step predicted to cross a kink of f (`OdeSystem::kink_fraction`) at the fraction s
 /// of the path y → y + h f(y) is cut to h·s·KINK_PAST: it ends just past the kink, so the
 /// Jacobian of its start holds for almost all of it, and the next step starts on the far
-/// side. The same after a rejected attempt that crossed one unpredicted. Measured on the
-/// default experiment (n = 5 / 20 / 50, 4 do_steps): attempts 1292 / 1698 / 2018 without,
-/// 1175 / 1226 / 1193 with; KINK_PAST = 1.01–1.08 all within 10 % of that.
+/// side. The same after a rejected attempt that crossed one unpredicted (measured:
+/// docs/solver.md, "Tuning").
 const KINK_PAST: f64 = 1.05;
 /// Kinks closer to the step start than this fraction are stepped over (no sliver steps).
 const KINK_MIN_FRACTION: f64 = 1e-3;
@@ -122,66 +113,7 @@ enum Failure {
 }
 
 /// The Rodas4 integrator: state, controller and all workspace (allocated in `new`).
-///
-/// # Why Rodas4: work-precision on our model
-///
-/// Default experiment (n = 5, ±1.1 V square wave at 0.1 Hz from +1.1 V, 20 s), sampled
-/// every 0.1 s; error = max over the samples and over 12 outputs (i, θ_tip, x/y_tip, Q,
-/// W_in, W_joule, E_el, W_act, E_kin, E_pot, W_damp) of |x − x_ref| / range(x_ref), with
-/// x_ref from an rtol = 1e-12 run. Measured with
-/// `cargo bench --bench simulation -- work-precision` (wall times on the shared 2-core
-/// machine, ±50 %; the counts are exact):
-///
-/// | rtol  | error (worst output) | error(i) | error(θ_tip) | steps | rejected | RHS    | LU    |
-/// |-------|----------------------|----------|--------------|-------|----------|--------|-------|
-/// | 1e-4  | 3.28e-5 (W_act)      | 1.2e-6   | 3.1e-6       | 384   | 19       | 2481   | 403   |
-/// | 1e-5  | 3.93e-6 (E_kin)      | 1.7e-7   | 4.6e-7       | 666   | 21       | 4221   | 687   |
-/// | 1e-6  | 2.31e-7 (E_kin)      | 4.7e-8   | 5.3e-8       | 1298  | 35       | 8129   | 1332  |
-/// | 1e-7  | 4.25e-8 (E_kin)      | 3.0e-9   | 4.7e-9       | 2521  | 50       | 15568  | 2570  |
-/// | 1e-8  | 4.58e-9 (E_kin)      | 1.8e-9   | 2.7e-10      | 4970  | 60       | 30320  | 5028  |
-/// | 1e-9  | 2.83e-10 (E_kin)     | 1.1e-10  | 1.6e-11      | 10338 | 79       | 62623  | 10414 |
-/// | 1e-10 | 7.49e-11 (E_kin)     | 7.0e-12  | 8.9e-13      | 22422 | 117      | 135317 | 22537 |
-///
-/// (With the look-ahead of look_ahead.rs: steps are no longer cut at the 0.1 s samples.
-/// Since the first step after an input jump tries the carried proposal instead of a fresh
-/// initial estimate (`notify_discontinuity`), each of the four ±2.2 V jumps costs about one
-/// more rejected attempt, whose large error then brings in the initial estimate: from 1e-5
-/// on the steps and errors are the same as before, the rejections 3 more; at 1e-4 the
-/// sequence changed, 378 → 384 steps and 2.55e-5 → 3.28e-5.)
-///
-/// Where an input changes a little at every communication point, the restart mattered: the
-/// 1 kHz loop (U = sin 2πt set before each of 20 000 do_steps of 1 ms, n = 5, rtol 1e-6)
-/// took 44 785 steps, 182 rejected, 289 621 RHS (2.24 steps and 14.5 RHS per 1 ms) with a
-/// fresh estimate after every change, and takes 30 645 steps, 447 rejected, 186 107 RHS
-/// (1.53 and 9.3 per 1 ms) now; its error against an rtol 1e-12 run of the same loop is
-/// 3.97e-8 (before 2.65e-8), `cargo bench --bench simulation -- patterns`. One step per
-/// 1 ms is out of reach at this tolerance: the ZOH jump excites the chain's θ̇ modes, and
-/// a 1 ms step from a jump at the sine's steepest point has an error estimate of 2.6
-/// (0.85 for 0.5 ms); about half of the 1 ms intervals need two steps.
-/// E_kin, the worst output from 1e-5 on, follows the θ̇ atol. Its floor was 1e-10 rad/s,
-/// which at rtol 1e-10 and in the 1e-12 reference was the same atol: E_kin then missed
-/// rtol at 1e-10 (2.66e-10, for 20882 steps). With the floor at 1e-13 rad/s
-/// (`Actuator::tolerances`) the table above holds.
-///
-/// The error stays below rtol from 1e-4 to 1e-10 and falls by ~10
-/// per decade of rtol for ~1.9× the work — the h ∝ tol^(1/4) of an error-per-step control
-/// on the 3rd-order embedded estimate. Steps at rtol 1e-6 (1298) are close to scipy
-/// Radau's 956 on the same model. 2–3 % of
-/// the attempts are rejected. Before steps were ended at kinks (`KINK_PAST`) it was 10 %
-/// at n = 5 and 1/3 at n = 50, mostly where a cell crosses the C_V clamp at |u| = 0.25 V
-/// (a jump of dQ/du, docs/model.md §2); the errors of this table were the same within a
-/// factor 2 (3.6e-7 at 1e-6, 3.9e-8 at 1e-7) for 8397 and 14819 RHS.
-///
-/// A Rosenbrock-W variant with Jacobian reuse (ROS34PW2) was not implemented. What it
-/// could save is bounded by the Jacobian's share of a step (`cargo bench --bench
-/// simulation -- costs`; the model's Jacobian, RHS, factorization and solve are all O(n):
-/// 0.43 of 5.4 µs at n = 5 when the Jacobian was O(n²), 3–4 % of a step at n = 5 … 100
-/// since it is O(n)), against the 2.5× steps at 5× the error
-/// measured for it, before this crate existed, on a 15-state problem of this model's shape. And
-/// in an FMU the kept Jacobian lives in the model, outside `IntegratorState`: for a
-/// restored run to continue bit for bit, a W-method would have to take a fresh Jacobian
-/// at every `do_step` — which, at one solver step per 0.01 s communication step, is at
-/// every step. Rodas4 evaluates it at every step by construction and needs no such rule.
+/// Why this method, and its work-precision on the trilayer model: docs/solver.md.
 #[derive(Clone, Debug)]
 pub struct Rodas4 {
     dim: usize,
@@ -317,9 +249,7 @@ impl Rodas4 {
     ///   transient a jump excites is front-loaded (its error estimate grows like h^1.5,
     ///   not h⁴, on the trilayer), and says little about the steps after it.
     ///
-    /// Measured on the 1 kHz sine loop (U changed before every 1 ms do_step) and the
-    /// default experiment's square wave, `cargo bench --bench simulation -- patterns`:
-    /// see the doc comment of [`Rodas4`].
+    /// Measured on the 1 kHz sine loop and the square wave: docs/solver.md.
     pub fn notify_discontinuity(&mut self) {
         self.land();
         // A cold start (no proposal yet) keeps its initial estimate.
