@@ -31,9 +31,10 @@ pub struct Actuator {
     pub(super) constants: Constants,
     pub(super) input: Input,
     pub(super) events: ClampEvents,
-    /// EI(u) = ei_slope·E_P(u) + ei_const (eq. 5, linear in E_P).
-    pub(super) ei_slope: f64,
-    pub(super) ei_const: f64,
+    /// k = EI/(L/n) = k_slope·E_P + k_const: EI(u) = ei_slope·E_P(u) + ei_const is linear
+    /// in E_P (eq. 5); the divisions by L/n are done once.
+    pub(super) k_slope: f64,
+    pub(super) k_const: f64,
     /// Segment length L/n.
     pub(super) seg: f64,
     /// M_i = moment_coef · E_P(u_i) · Q_i, moment_coef = α (h_S + h_P)/(2 L/n) (eq. 5).
@@ -159,8 +160,8 @@ impl Actuator {
             constants,
             input: Input::default(),
             events: ClampEvents::default(),
-            ei_slope,
-            ei_const,
+            k_slope: ei_slope / seg,
+            k_const: ei_const / seg,
             seg,
             beta,
             u_in: 0.0,
@@ -254,14 +255,14 @@ impl Actuator {
     /// norm weighs every block alike:
     /// - Q_i: C_cell(0)·1.5 V, the charge of a cell at the edge of the fitted range;
     /// - θ_i: 0.01 rad (`atol = rtol/100` on the angles, which kept the global error within rtol
-    ///   in the method comparison of `src/solver/rodas4.rs`);
+    ///   in the method comparison of docs/solver.md);
     /// - θ̇_i: 0.01 rad · ω₁, but never below 1e-13 rad/s: θ̈ carries ≈ 1e-11 rad/s² of
     ///   rounding noise near equilibrium (inertia 1e-13 kg·m² against moments 1e-8 N·m), and
     ///   an atol at that noise stalls step control (seen in an independent scipy run of this
     ///   model); Rodas4's error estimate sees the noise times the step (≈ 1e-14 rad/s at the
     ///   1 ms steps of an rtol 1e-12 run). With ω₁ ≈ 66 rad/s the floor bites below rtol
     ///   ≈ 1.5e-13. A floor of 1e-10 rad/s bit below 1.5e-10, so the rtol 1e-10 run and the
-    ///   1e-12 reference of the work-precision table (src/solver/rodas4.rs) shared one θ̇
+    ///   1e-12 reference of the work-precision table (docs/solver.md) shared one θ̇
     ///   atol, and E_kin missed rtol there (2.7e-10; 7.5e-11 with 1e-13);
     /// - W_in, W_joule, E_el: n·C_cell(0)·(1.5 V)² (≈ 8e-4 J by default);
     /// - W_act, W_ext, W_damp, W_mod: EI(0)/L·(1 rad)² (≈ 1.5e-9 J), the elastic energy scale
@@ -319,13 +320,13 @@ impl Actuator {
         let (u, lvs, du_dq) = (&self.line.u[..n], &self.line.lv[..n], &self.line.du_dq[..n]);
         let (k, dk) = (&mut self.k[..n], &mut self.dk[..n]);
         let (c, m_act, dm) = (&mut self.c[..n], &mut self.m_act[..n], &mut self.dm[..n]);
-        let ks = self.ei_slope / self.seg;
+        let ks = self.k_slope;
         for i in 0..n {
             events.merge(self.laws.events_at(u[i]));
             let lv = &lvs[i];
             let du = du_dq[i];
             // k_i = EI(u_i)/(L/n); EI is linear in E_P.
-            k[i] = (self.ei_slope * lv.e_p + self.ei_const) / self.seg;
+            k[i] = ks * lv.e_p + self.k_const;
             dk[i] = ks * lv.de_p * du;
             c[i] = self.beta * k[i];
             // Eq. 5, bottom-left term.
