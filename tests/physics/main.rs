@@ -4,5 +4,7 @@
 
 mod balances;
 mod electrical;
+mod independent;
 mod mechanics;
 mod reference_compare;
+mod trajectories;
