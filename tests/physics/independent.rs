@@ -251,6 +251,49 @@ pub fn natural_frequencies(p: &Params) -> Vec<f64> {
     w
 }
 
+/// Tip position of the chain at joint angles θ.
+pub fn tip(p: &Params, theta: &[f64]) -> [f64; 2] {
+    pose(p, theta).tip
+}
+
+/// Joint angles at rest under a tip force `f` fixed in space and no charge: Newton on
+/// k (θ − θ⁰) = J_tip(θ)ᵀ f, the load raised in 20 steps from zero, Jacobian by central
+/// differences.
+pub fn static_angles_under_tip_force(p: &Params, f: [f64; 2]) -> Vec<f64> {
+    let n = p.n;
+    let k = joint_stiffness(p, 0.0);
+    let theta0 = p.kappa0 * segment(p);
+    let residual = |theta: &[f64], load: f64| -> DVector<f64> {
+        let ps = pose(p, theta);
+        let j = point_jacobian(&ps, ps.tip, n - 1, n);
+        let g = j.transpose() * DVector::from_vec(vec![load * f[0], load * f[1]]);
+        DVector::from_fn(n, |i, _| k * (theta[i] - theta0) - g[i])
+    };
+    let mut theta = vec![theta0; n];
+    for step in 1..=20 {
+        let load = step as f64 / 20.0;
+        for _ in 0..50 {
+            let r = residual(&theta, load);
+            let mut jac = DMatrix::zeros(n, n);
+            for c in 0..n {
+                let d = 1e-7;
+                let (mut a, mut b) = (theta.clone(), theta.clone());
+                a[c] += d;
+                b[c] -= d;
+                jac.set_column(c, &((residual(&a, load) - residual(&b, load)) / (2.0 * d)));
+            }
+            let dx = jac.lu().solve(&r).expect("regular");
+            for (t, d) in theta.iter_mut().zip(dx.iter()) {
+                *t -= d;
+            }
+            if dx.amax() < 1e-15 {
+                break;
+            }
+        }
+    }
+    theta
+}
+
 /// The quantities the tests compare: outputs of docs/model.md §6.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Sample {

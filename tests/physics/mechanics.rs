@@ -1,156 +1,178 @@
-//! Mechanics of the integrated model: energy conservation without
+//! Mechanics of the integrated model, seen through the outputs only and checked against
+//! quantities computed from the parameters (`independent.rs`): energy conservation without
 //! damping, free decay (f_1 and ζ from period and log decrement), the static limit
 //! θ − θ⁰ = M/k, the circular arc under a uniform moment (also past a full turn), and the
 //! tip-force bend of docs/model.md §9.
 
 use std::f64::consts::PI;
 
-use trilayer_fmu::model::{Actuator, Outputs, Params};
+use trilayer_fmu::model::{Outputs, Params};
 use trilayer_fmu::simulation::Simulation;
-use trilayer_fmu::solver::{OdeSystem, Rodas4};
 use trilayer_fmu::variables::InputVar;
 
-/// Integrate the bare model from θ_i = `theta` (θ̇ = 0, Q = 0, U = 0), calling `sample`
-/// every `dt` up to `t_end`.
-fn free_run(
+use crate::independent;
+
+/// Run a simulation with constant inputs U and F_tip_y, calling `sample` after every
+/// step of `dt` up to `t_end`.
+fn run(
     params: Params,
-    theta: f64,
+    u: f64,
+    f_tip_y: f64,
     rtol: f64,
     dt: f64,
     t_end: f64,
     mut sample: impl FnMut(f64, &Outputs),
-) {
-    let mut act = Actuator::new(params).unwrap();
-    let n = act.params().n;
-    let mut y = vec![0.0; act.dim()];
-    act.initial_state(&mut y);
-    y[n..2 * n].iter_mut().for_each(|v| *v = theta);
-    let mut s = Rodas4::new(act.dim(), act.tolerances(rtol));
-    s.reset(0.0, &y);
-    let mut out = Outputs::default();
-    act.outputs(0.0, s.y(), &mut out);
-    sample(0.0, &out);
+) -> Simulation {
+    let mut sim = Simulation::new(params, rtol, 0.0).unwrap();
+    sim.set_input(InputVar::U, u);
+    sim.set_input(InputVar::FTipY, f_tip_y);
     let steps = (t_end / dt).round() as usize;
     for k in 1..=steps {
-        let t = k as f64 * dt;
-        s.advance_to(&mut act, t, 1_000_000).unwrap();
-        act.outputs(t, s.y(), &mut out);
-        sample(t, &out);
+        sim.do_step(dt).unwrap();
+        sample(k as f64 * dt, sim.outputs());
     }
+    sim
+}
+
+/// The joint angles θ_1 … θ_5 of an n = 5 chain, from its outputs: the joints are the beam
+/// stations k = 1, 3, 5, 7, 9 (s = kL/10), so each absolute angle φ_i is the direction of
+/// the chord from joint i to joint i + 1, and φ_5 is θ_tip.
+fn joint_angles_n5(o: &Outputs) -> [f64; 5] {
+    let mut phi = [0.0; 5];
+    for i in 0..4 {
+        let (a, b) = (2 * i + 1, 2 * i + 3);
+        phi[i] = (o.shape_y[b] - o.shape_y[a]).atan2(o.shape_x[b] - o.shape_x[a]);
+    }
+    phi[4] = o.theta_tip;
+    let mut theta = [0.0; 5];
+    let mut prev = 0.0;
+    for i in 0..5 {
+        // Relative angles are below π: wrap the difference of the chord directions.
+        let d = phi[i] - prev;
+        theta[i] = d - 2.0 * PI * (d / (2.0 * PI)).round();
+        prev += theta[i];
+    }
+    theta
 }
 
 #[test]
-fn undamped_free_motion_conserves_energy() {
-    // θ_i = 0.3 excites every mode, and undamped the highest (≈ 0.2–2 kHz) must be
-    // resolved: rtol 1e-8 (measured drift ≈ 2e-9) keeps the debug-build test short.
-    for (n, t_end) in [(3, 2.0), (5, 0.5)] {
+fn undamped_motion_under_a_tip_force_conserves_energy() {
+    // ζ = 0 and a tip-force step from rest: the force's work W_ext goes into E_kin + E_pot
+    // and stays there, every mode excited and none damped (rtol 1e-8 resolves them).
+    for (n, t_end) in [(3, 1.0), (5, 0.3)] {
         let p = Params {
             n,
             zeta: 0.0,
             ..Params::default()
         };
-        let mut e0 = f64::NAN;
-        let mut worst = 0.0f64;
-        let mut max_kin = 0.0f64;
-        // 2 s ≈ 21 periods of the first mode.
-        free_run(p, 0.3, 1e-8, 0.01, t_end, |t, o| {
-            let e = o.e_kin + o.e_pot;
-            if t == 0.0 {
-                e0 = e;
-            }
-            worst = worst.max((e - e0).abs() / e0);
+        let (mut worst, mut max_kin, mut max_ext) = (0.0f64, 0.0f64, 0.0f64);
+        let mut rows = Vec::new();
+        run(p, 0.0, -5e-7, 1e-8, 0.01, t_end, |_, o| {
+            rows.push((o.e_kin + o.e_pot, o.w_ext));
             max_kin = max_kin.max(o.e_kin);
+            max_ext = max_ext.max(o.w_ext.abs());
         });
-        assert!(worst < 1e-7, "n = {n}: relative energy drift {worst:e}");
-        // It really moved: most of the energy passes through the kinetic form.
+        for (e, w) in rows {
+            worst = worst.max((e - w).abs() / max_ext);
+        }
+        println!("n = {n}: |E_kin + E_pot − W_ext| / max W_ext = {worst:.1e}");
+        assert!(worst < 1e-9, "n = {n}: relative energy drift {worst:e}");
+        // It really moved: a good part of the energy passes through the kinetic form.
         assert!(
-            max_kin > 0.5 * e0,
-            "n = {n}: max E_kin {max_kin:e} of {e0:e}"
+            max_kin > 0.2 * max_ext,
+            "n = {n}: max E_kin {max_kin:e} of {max_ext:e}"
         );
     }
 }
 
 #[test]
+fn natural_frequencies_match_the_chain_computed_from_the_parameters() {
+    for n in [1, 2, 3, 5, 20] {
+        let p = Params {
+            n,
+            ..Params::default()
+        };
+        let reported = Simulation::new(p.clone(), 1e-6, 0.0).unwrap().constants().f;
+        let omega = independent::natural_frequencies(&p);
+        for k in 0..3 {
+            let f = omega.get(k).map_or(0.0, |w| w / (2.0 * PI));
+            let rel = (reported[k] - f).abs() / f.max(f64::MIN_POSITIVE);
+            assert!(
+                rel < 1e-10,
+                "n = {n}, f_{}: {} vs {f}: {rel:e}",
+                k + 1,
+                reported[k]
+            );
+        }
+    }
+}
+
+#[test]
 fn free_decay_gives_f1_and_zeta() {
+    // A small tip-force step from rest (θ ≈ 1e-3 rad: linear to ~1e-6) rings down about the
+    // static bend; the peak-to-trough swings decay by e^(−δ) per period.
     let zeta = 0.039;
     let p = Params {
         zeta,
         ..Params::default()
     };
-    let f1 = Actuator::new(p.clone()).unwrap().constants().f[0];
+    let f1 = independent::natural_frequencies(&p)[0] / (2.0 * PI);
     let dt = 2e-4;
     let mut series = Vec::new();
-    free_run(p, 1e-3, 1e-10, dt, 1.5, |t, o| {
+    run(p, 0.0, -3e-10, 1e-10, dt, 1.5, |t, o| {
         series.push((t, o.theta_tip))
     });
     // Skip the first 3 periods: the higher modes (ζ_k = ζ ω_k/ω₁) die out there.
     let start = (3.0 / f1 / dt) as usize;
-    let mut peaks = Vec::new(); // (time, value) of maxima, by parabolic interpolation
+    // Extrema (time, value) by parabolic interpolation, alternately maxima and minima.
+    let mut extrema = Vec::new();
     for k in start + 1..series.len() - 1 {
         let (a, b, c) = (series[k - 1].1, series[k].1, series[k + 1].1);
-        if b > a && b >= c && b > 0.0 {
+        if (b - a) * (b - c) > 0.0 {
             let d = 0.5 * (a - c) / (a - 2.0 * b + c);
-            peaks.push((series[k].0 + d * dt, b - 0.25 * (a - c) * d));
+            extrema.push((series[k].0 + d * dt, b - 0.25 * (a - c) * d));
         }
     }
-    assert!(peaks.len() >= 8, "{} peaks", peaks.len());
-    let m = peaks.len() - 1;
-    let period = (peaks[m].0 - peaks[0].0) / m as f64;
-    let delta = (peaks[0].1 / peaks[m].1).ln() / m as f64;
+    let swings: Vec<(f64, f64)> = extrema
+        .windows(2)
+        .map(|w| (w[0].0, (w[0].1 - w[1].1).abs()))
+        .collect();
+    assert!(swings.len() >= 16, "{} swings", swings.len());
+    // Swings a whole number of periods apart (two extrema per period).
+    let m = (swings.len() - 1) / 2 * 2;
+    let periods = (m / 2) as f64;
+    let period = (swings[m].0 - swings[0].0) / periods;
+    let delta = (swings[0].1 / swings[m].1).ln() / periods;
     let zeta_measured = delta / (4.0 * PI * PI + delta * delta).sqrt();
     let f1_measured = 1.0 / period / (1.0 - zeta_measured * zeta_measured).sqrt();
-    assert!(
-        (f1_measured / f1 - 1.0).abs() < 0.01,
-        "f1 {f1_measured} vs {f1}"
-    );
-    assert!(
-        (zeta_measured / zeta - 1.0).abs() < 0.01,
-        "zeta {zeta_measured}"
-    );
-}
-
-/// Run the Simulation with constant inputs to time `t_end`.
-fn settle(params: Params, u: f64, f_tip_y: f64, t_end: f64, rtol: f64) -> Simulation {
-    let mut sim = Simulation::new(params, rtol, 0.0).unwrap();
-    sim.set_input(InputVar::U, u);
-    sim.set_input(InputVar::FTipY, f_tip_y);
-    for _ in 0..(t_end as usize) {
-        sim.do_step(1.0).unwrap();
-    }
-    sim
-}
-
-/// k_i and M_i at the simulation's current state.
-fn stiffness_and_moment(params: Params, sim: &Simulation, u: f64) -> (Vec<f64>, Vec<f64>) {
-    let mut act = Actuator::new(params).unwrap();
-    act.set_input(trilayer_fmu::model::Input {
-        u,
-        ..Default::default()
-    });
-    let mut f = vec![0.0; act.dim()];
-    act.rhs(sim.time(), sim.state_vector(), &mut f);
-    let (k, m) = act.stiffness_and_moment();
-    (k.to_vec(), m.to_vec())
+    let (ef, ez) = (f1_measured / f1 - 1.0, zeta_measured / zeta - 1.0);
+    println!("free decay: f_1 error {ef:.1e}, ζ error {ez:.1e}");
+    assert!(ef.abs() < 1e-6, "f1 {f1_measured} vs {f1}");
+    assert!(ez.abs() < 1e-6, "zeta {zeta_measured} vs {zeta}");
 }
 
 #[test]
 fn static_limit_is_moment_over_stiffness() {
+    // At rest under a constant U every cell has u_i = U and Q_i = C_i(U)·U, so each joint
+    // stands at θ⁰ + M(U)/k(U), both from the parameters.
     for kappa0 in [0.0, 200.0] {
         let p = Params {
             kappa0,
             ..Params::default()
         };
-        let sim = settle(p.clone(), 0.8, 0.0, 30.0, 1e-10);
-        let (k, m) = stiffness_and_moment(p.clone(), &sim, 0.8);
-        let n = p.n;
-        let theta0 = kappa0 * p.l / n as f64;
-        for i in 0..n {
-            let dtheta = sim.state_vector()[n + i] - theta0;
-            let rel = (dtheta - m[i] / k[i]).abs() / (m[i] / k[i]).abs();
+        let u = 0.8;
+        let sim = run(p.clone(), u, 0.0, 1e-10, 1.0, 30.0, |_, _| ());
+        let expected = independent::static_joint_angle(&p, u);
+        let q = p.n as f64 * independent::cell_charge(&p, u);
+        let o = sim.outputs();
+        assert!((o.q - q).abs() < 1e-12 * q, "Q {} vs {q}", o.q);
+        println!("κ0 {kappa0}: Q error {:.1e}", (o.q - q).abs() / q);
+        for (i, theta) in joint_angles_n5(o).iter().enumerate() {
+            let rel = (theta - expected).abs() / (expected - kappa0 * p.l / 5.0).abs();
+            println!("κ0 {kappa0}, joint {i}: θ − θ⁰ error {rel:.1e}");
             assert!(
-                rel < 1e-8,
-                "κ0 {kappa0}, joint {i}: {dtheta} vs {}: {rel:e}",
-                m[i] / k[i]
+                rel < 1e-12,
+                "κ0 {kappa0}, joint {i}: {theta} vs {expected}: {rel:e}"
             );
         }
     }
@@ -181,21 +203,32 @@ fn arc_tip(l: f64, n: usize, theta: f64) -> (f64, f64) {
 
 #[test]
 fn uniform_moment_bends_the_chain_into_a_circular_arc() {
-    // At rest under constant U every cell has u_i = U: equal moments and stiffnesses, so
-    // equal joint angles. A larger α takes the tip past a full turn.
+    // Equal moments and stiffnesses at rest give equal joint angles θ = M/k, computed from
+    // the parameters; a larger α takes the tip past a full turn.
     for (alpha, past_full_turn) in [(3.6e-10, false), (5e-10, true)] {
         let p = Params {
             alpha,
             ..Params::default()
         };
         let n = p.n;
-        let sim = settle(p.clone(), 1.1, 0.0, 40.0, 1e-10);
-        let y = sim.state_vector();
-        let theta = y[n];
-        for i in 1..n {
-            assert!((y[n + i] - theta).abs() < 1e-9 * theta.abs(), "joint {i}");
-        }
+        let u = 1.1;
+        let sim = run(p.clone(), u, 0.0, 1e-10, 1.0, 40.0, |_, _| ());
+        let theta = independent::static_joint_angle(&p, u);
         let o = sim.outputs();
+        let rel = (o.theta_tip - n as f64 * theta).abs() / (n as f64 * theta);
+        println!(
+            "α {alpha}: θ_tip error {rel:.1e}, tip error {:.1e} L",
+            (o.x_tip - arc_tip(p.l, n, theta).0)
+                .abs()
+                .max((o.y_tip - arc_tip(p.l, n, theta).1).abs())
+                / p.l
+        );
+        assert!(
+            rel < 1e-8,
+            "θ_tip {} vs {}: {rel:e}",
+            o.theta_tip,
+            n as f64 * theta
+        );
         assert_eq!(
             o.theta_tip.abs() > 2.0 * PI,
             past_full_turn,
@@ -203,7 +236,7 @@ fn uniform_moment_bends_the_chain_into_a_circular_arc() {
             o.theta_tip
         );
         let (x, yy) = arc_tip(p.l, n, theta);
-        let tol = 1e-9 * p.l;
+        let tol = 1e-12 * p.l;
         assert!(
             (o.x_tip - x).abs() < tol && (o.y_tip - yy).abs() < tol,
             "{o:?} vs {x} {yy}"
@@ -221,51 +254,58 @@ fn uniform_moment_bends_the_chain_into_a_circular_arc() {
         let (cx, cy) = (mx - d * (by - ay) / chord, my + d * (bx - ax) / chord);
         for k in (1..10).step_by(2) {
             let dist = ((o.shape_x[k] - cx).powi(2) + (o.shape_y[k] - cy).powi(2)).sqrt();
-            assert!((dist - r).abs() < 1e-9 * p.l, "station {k}: {dist} vs {r}");
+            assert!((dist - r).abs() < 1e-12 * p.l, "station {k}: {dist} vs {r}");
         }
     }
 }
 
 #[test]
-fn two_micronewton_tip_force_bends_n3_to_about_minus_1_7_rad() {
+fn two_micronewton_tip_force_bends_n3_as_model_md_section_9_says() {
     let p = Params {
         n: 3,
         ..Params::default()
     };
-    let mut sim = Simulation::new(p.clone(), 1e-8, 0.0).unwrap();
-    sim.set_input(InputVar::FTipY, -2e-6);
-    let mut lo = 0.0f64;
-    for _ in 0..1000 {
-        sim.do_step(0.01).unwrap();
-        lo = lo.min(sim.outputs().theta_tip);
-    }
-    // docs/model.md §9's −1.7 rad is the peak of the response to the suddenly applied force
-    // (ζ = 0.39 overshoots); the static bend is smaller, and below π/2 as it must be for a
-    // force fixed in space.
-    assert!((lo + 1.7).abs() < 0.05, "peak θ_tip = {lo}");
-    let o = sim.outputs().clone();
+    let f = -2e-6;
+    let mut peak = (0.0, 0.0f64);
+    let sim = run(p.clone(), 0.0, f, 1e-10, 1e-3, 10.0, |t, o| {
+        if o.theta_tip < peak.1 {
+            peak = (t, o.theta_tip);
+        }
+    });
+    let o = sim.outputs();
+    assert_eq!(o.q, 0.0, "no charge: the bend is purely mechanical");
+    // The static bend, from the parameters: k θ_i = ((r_tip − p_i) × F)_z at every joint.
+    let theta = independent::static_angles_under_tip_force(&p, [0.0, f]);
+    let tip_angle: f64 = theta.iter().sum();
+    let tip = independent::tip(&p, &theta);
+    println!(
+        "peak θ_tip {:.4} at {:.3} s; static {:.6} (from the parameters {tip_angle:.6})",
+        peak.1, peak.0, o.theta_tip
+    );
+    let rel = (o.theta_tip - tip_angle).abs() / tip_angle.abs();
+    println!(
+        "static θ_tip error {rel:.1e}, tip error {:.1e} L",
+        (o.x_tip - tip[0]).abs().max((o.y_tip - tip[1]).abs()) / p.l
+    );
     assert!(
-        o.theta_tip > -PI / 2.0 && o.theta_tip > lo + 0.2,
+        rel < 1e-8,
+        "static θ_tip {} vs {tip_angle}: {rel:e}",
+        o.theta_tip
+    );
+    let tol = 1e-11 * p.l;
+    assert!(
+        (o.x_tip - tip[0]).abs() < tol && (o.y_tip - tip[1]).abs() < tol,
+        "tip ({}, {}) vs {tip:?}",
+        o.x_tip,
+        o.y_tip
+    );
+    // docs/model.md §9: the suddenly applied force overshoots (ζ = 0.39) to about −1.75 rad
+    // at 27 ms, and settles at −1.31 rad, below π/2 as it must be for a force fixed in space.
+    assert!((peak.1 + 1.75).abs() < 0.005, "peak θ_tip = {}", peak.1);
+    assert!((peak.0 - 0.027).abs() < 0.0005, "peak at {} s", peak.0);
+    assert!(
+        (o.theta_tip + 1.31).abs() < 0.005,
         "static θ_tip = {}",
         o.theta_tip
     );
-    assert_eq!(o.q, 0.0, "no charge: the bend is purely mechanical");
-    // Static balance at each joint: k_i θ_i = ((r_tip − p_i) × F)_z with p_i the joints.
-    let y = sim.state_vector();
-    let (k, _) = stiffness_and_moment(p.clone(), &sim, 0.0);
-    let seg = p.l / 3.0;
-    let mut joint = [0.5 * seg, 0.0];
-    let mut phi = 0.0;
-    for i in 0..3 {
-        let arm = [o.x_tip - joint[0], o.y_tip - joint[1]];
-        let moment = arm[0] * -2e-6;
-        let rel = (k[i] * y[3 + i] - moment).abs() / moment.abs();
-        assert!(
-            rel < 1e-6,
-            "joint {i}: {} vs {moment}: {rel:e}",
-            k[i] * y[3 + i]
-        );
-        phi += y[3 + i];
-        joint = [joint[0] + seg * phi.cos(), joint[1] + seg * phi.sin()];
-    }
 }
