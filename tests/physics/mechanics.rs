@@ -39,9 +39,9 @@ fn run(
 /// the chord from joint i to joint i + 1, and φ_5 is θ_tip.
 fn joint_angles_n5(o: &Outputs) -> [f64; 5] {
     let mut phi = [0.0; 5];
-    for i in 0..4 {
+    for (i, phi) in phi.iter_mut().take(4).enumerate() {
         let (a, b) = (2 * i + 1, 2 * i + 3);
-        phi[i] = (o.shape_y[b] - o.shape_y[a]).atan2(o.shape_x[b] - o.shape_x[a]);
+        *phi = (o.shape_y[b] - o.shape_y[a]).atan2(o.shape_x[b] - o.shape_x[a]);
     }
     phi[4] = o.theta_tip;
     let mut theta = [0.0; 5];
@@ -94,14 +94,13 @@ fn natural_frequencies_match_the_chain_computed_from_the_parameters() {
         };
         let reported = Simulation::new(p.clone(), 1e-6, 0.0).unwrap().constants().f;
         let omega = independent::natural_frequencies(&p);
-        for k in 0..3 {
+        for (k, reported) in reported.iter().enumerate() {
             let f = omega.get(k).map_or(0.0, |w| w / (2.0 * PI));
-            let rel = (reported[k] - f).abs() / f.max(f64::MIN_POSITIVE);
+            let rel = (reported - f).abs() / f.max(f64::MIN_POSITIVE);
             assert!(
                 rel < 1e-10,
-                "n = {n}, f_{}: {} vs {f}: {rel:e}",
-                k + 1,
-                reported[k]
+                "n = {n}, f_{}: {reported} vs {f}: {rel:e}",
+                k + 1
             );
         }
     }
