@@ -119,18 +119,23 @@ fn paper_square_wave_matches_model_md_section_9() {
             split = Some((o.e_el / o.w_in, o.w_joule / o.w_in, o.w_act / o.w_in));
         }
     }
+    // §9 gives these to two or three digits; each must hold to half a unit of the last one
+    // (measured −5.048 / +5.794 rad, −7.387 / +3.329 mA, 0.6295 / 0.3705, 2.90e-5). The
+    // trajectories are checked far more tightly against an independent model in
+    // trajectories.rs; this test keeps the documented figures true.
+    println!("θ_tip {tip_lo} … {tip_hi}, i {i_lo} … {i_hi}, shares {split:?}");
     assert!(
-        (tip_lo + 5.0).abs() < 0.25 && (tip_hi - 5.8).abs() < 0.25,
+        (tip_lo + 5.0).abs() < 0.05 && (tip_hi - 5.8).abs() < 0.05,
         "{tip_lo} {tip_hi}"
     );
     assert!(
-        (i_hi - 3.3e-3).abs() < 0.2e-3 && (i_lo + 7.4e-3).abs() < 0.4e-3,
+        (i_hi - 3.3e-3).abs() < 0.05e-3 && (i_lo + 7.4e-3).abs() < 0.05e-3,
         "{i_lo} {i_hi}"
     );
     let (stored, dissipated, mechanical) = split.unwrap();
     assert!(
-        (stored - 0.63).abs() < 0.02 && (dissipated - 0.37).abs() < 0.02,
+        (stored - 0.63).abs() < 0.005 && (dissipated - 0.37).abs() < 0.005,
         "{split:?}"
     );
-    assert!(mechanical > 1e-5 && mechanical < 1e-4, "{split:?}");
+    assert!((mechanical - 3e-5).abs() < 0.5e-5, "{split:?}");
 }
