@@ -6,5 +6,4 @@ mod discard;
 mod exports;
 mod lifecycle;
 mod logger;
-mod overhead;
 mod state;

@@ -1,7 +1,8 @@
-//! Not a test but a measurement (ignored by default; no timed assertions): the cost of a
-//! 1 kHz control-loop step through the C ABI (fmi2SetReal U, fmi2DoStep 1 ms, fmi2GetReal
-//! of all outputs) next to the same step on the safe `Simulation`. Run with
-//! `cargo test --profile opt --test fmi overhead:: -- --ignored --nocapture`.
+//! The cost of a 1 kHz control-loop step through the C ABI (fmi2SetReal U, fmi2DoStep
+//! 1 ms, fmi2GetReal of all outputs) next to the same step on the safe `Simulation`:
+//! medians of wall time, a measurement, nothing asserted.
+//!
+//! `cargo bench --bench abi_overhead`.
 
 use trilayer_fmu::model::Params;
 use trilayer_fmu::simulation::Simulation;
@@ -18,9 +19,7 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-#[test]
-#[ignore = "measurement; run explicitly in release mode"]
-fn control_loop_step_cost_through_the_c_abi() {
+fn main() {
     const STEPS: usize = 20_000;
     let (mut via_fmi, mut direct) = (Vec::new(), Vec::new());
     for _ in 0..5 {
