@@ -307,10 +307,16 @@ pub struct Sample {
     pub e_el: f64,
     pub w_act: f64,
     pub w_damp: f64,
+    pub w_ext: f64,
+    pub e_kin: f64,
+    pub e_pot: f64,
+    pub v: [f64; 11],
+    pub shape_x: [f64; 11],
+    pub shape_y: [f64; 11],
 }
 
 /// The model as y' = f(t, y): y = (Q, θ, θ̇ unless massless, W_in, W_joule, E_el, W_act,
-/// W_damp), inputs held.
+/// W_damp, W_ext), inputs held.
 pub struct Model {
     pub p: Params,
     beta: f64,
@@ -321,8 +327,13 @@ pub struct Model {
 /// What one evaluation computes besides the derivative.
 struct Eval {
     i: f64,
+    /// Node voltages v_1 … v_n.
+    v: Vec<f64>,
     dy: Vec<f64>,
 }
+
+/// Number of energy quadratures at the end of the state.
+const QUADRATURES: usize = 6;
 
 impl Model {
     pub fn new(p: Params) -> Model {
@@ -338,9 +349,9 @@ impl Model {
     pub fn dim(&self) -> usize {
         let n = self.p.n;
         if self.p.massless {
-            2 * n + 5
+            2 * n + QUADRATURES
         } else {
-            3 * n + 5
+            3 * n + QUADRATURES
         }
     }
 
@@ -418,22 +429,74 @@ impl Model {
             omega.to_vec()
         };
         dy[n..2 * n].copy_from_slice(&omega);
-        let w = self.dim() - 5;
+        let w = self.dim() - QUADRATURES;
+        let tip_velocity = &j_tip * DVector::from_vec(omega.clone());
         dy[w] = self.u_in * terminal;
         dy[w + 1] = joule;
         dy[w + 2] = (0..n).map(|i| u[i] * cell[i]).sum();
         dy[w + 3] = (0..n).map(|i| moment[i] * omega[i]).sum();
         dy[w + 4] = (0..n).map(|i| self.beta * k[i] * omega[i] * omega[i]).sum();
-        Eval { i: terminal, dy }
+        dy[w + 5] = self.f_tip[0] * tip_velocity[0] + self.f_tip[1] * tip_velocity[1];
+        Eval {
+            i: terminal,
+            v: v.as_slice().to_vec(),
+            dy,
+        }
     }
 
     /// The outputs at state `y`.
     pub fn sample(&self, y: &[f64]) -> Sample {
-        let n = self.p.n;
-        let ps = pose(&self.p, &y[n..2 * n]);
-        let w = self.dim() - 5;
+        let p = &self.p;
+        let n = p.n;
+        let seg = segment(p);
+        let theta = &y[n..2 * n];
+        let ps = pose(p, theta);
+        let w = self.dim() - QUADRATURES;
+        let ev = self.eval(y);
+        let u: Vec<f64> = y[..n].iter().map(|&q| cell_voltage(p, q)).collect();
+        let theta0 = p.kappa0 * seg;
+        let e_pot = (0..n)
+            .map(|i| 0.5 * joint_stiffness(p, u[i]) * (theta[i] - theta0).powi(2))
+            .sum();
+        let e_kin = if p.massless {
+            0.0
+        } else {
+            let omega = DVector::from_column_slice(&y[2 * n..3 * n]);
+            let (m, _) = mass_matrix_and_velocity_terms(p, theta, omega.as_slice());
+            0.5 * omega.dot(&(m * &omega))
+        };
+        // v(x): linear through (0, U), (x_i, v_i), held beyond x_n.
+        let mut v = [0.0; 11];
+        let mut shape_x = [0.0; 11];
+        let mut shape_y = [0.0; 11];
+        let lens = bar_lengths(p);
+        for k in 0..11 {
+            let x = k as f64 * p.l / 10.0;
+            let mut at = (0.0, self.u_in);
+            v[k] = ev.v[n - 1];
+            for i in 0..n {
+                let xi = (i as f64 + 0.5) * seg;
+                if x <= xi {
+                    v[k] = at.1 + (x - at.0) / (xi - at.0) * (ev.v[i] - at.1);
+                    break;
+                }
+                at = (xi, ev.v[i]);
+            }
+            // The centreline point at arc length s = x: on RFE_0 (along +x) or on bar i.
+            let (mut s0, mut pt) = (seg / 2.0, [x, 0.0]);
+            for i in 0..n {
+                if x > s0 {
+                    let d = (x - s0).min(lens[i]);
+                    let e = [ps.phi[i].cos(), ps.phi[i].sin()];
+                    pt = [ps.joints[i][0] + d * e[0], ps.joints[i][1] + d * e[1]];
+                }
+                s0 += lens[i];
+            }
+            shape_x[k] = pt[0];
+            shape_y[k] = pt[1];
+        }
         Sample {
-            i: self.eval(y).i,
+            i: ev.i,
             q: y[..n].iter().sum(),
             theta_tip: ps.phi[n - 1],
             x_tip: ps.tip[0],
@@ -443,6 +506,12 @@ impl Model {
             e_el: y[w + 2],
             w_act: y[w + 3],
             w_damp: y[w + 4],
+            w_ext: y[w + 5],
+            e_kin,
+            e_pot,
+            v,
+            shape_x,
+            shape_y,
         }
     }
 
@@ -455,7 +524,7 @@ impl Model {
         if !self.p.massless {
             s.extend(vec![100.0; n]);
         }
-        s.extend([1e-4, 1e-4, 1e-4, 1e-9, 1e-9]);
+        s.extend([1e-4, 1e-4, 1e-4, 1e-9, 1e-9, 1e-9]);
         s
     }
 

@@ -4,7 +4,7 @@
 //! (conductivity, capacitance, moment, stiffness, damping, mass) moves some output by far
 //! more than that (docs/testing.md lists which test catches which).
 
-use trilayer_fmu::model::Params;
+use trilayer_fmu::model::{Outputs, Params, STATIONS};
 use trilayer_fmu::simulation::Simulation;
 use trilayer_fmu::variables::InputVar;
 
@@ -23,21 +23,53 @@ struct Experiment {
     steps: usize,
 }
 
-const NAMES: [&str; 10] = [
-    "i",
-    "Q",
-    "theta_tip",
-    "x_tip",
-    "y_tip",
-    "W_in",
-    "W_joule",
-    "E_el",
-    "W_act",
-    "W_damp",
-];
+/// The compared outputs, by their FMI names.
+fn names() -> Vec<String> {
+    let mut names: Vec<String> = [
+        "i",
+        "Q",
+        "theta_tip",
+        "x_tip",
+        "y_tip",
+        "W_in",
+        "W_joule",
+        "E_el",
+        "W_act",
+        "W_damp",
+        "W_ext",
+        "E_kin",
+        "E_pot",
+    ]
+    .map(String::from)
+    .to_vec();
+    for array in ["v", "shape_x", "shape_y"] {
+        names.extend((0..STATIONS).map(|k| format!("{array}[{k}]")));
+    }
+    names
+}
 
-fn fields(s: &Sample) -> [f64; 10] {
-    [
+fn ours(o: &Outputs) -> Vec<f64> {
+    let mut x = vec![
+        o.i,
+        o.q,
+        o.theta_tip,
+        o.x_tip,
+        o.y_tip,
+        o.w_in,
+        o.w_joule,
+        o.e_el,
+        o.w_act,
+        o.w_damp,
+        o.w_ext,
+        o.e_kin,
+        o.e_pot,
+    ];
+    x.extend(o.v.iter().chain(&o.shape_x).chain(&o.shape_y));
+    x
+}
+
+fn theirs(s: &Sample) -> Vec<f64> {
+    let mut x = vec![
         s.i,
         s.q,
         s.theta_tip,
@@ -48,39 +80,32 @@ fn fields(s: &Sample) -> [f64; 10] {
         s.e_el,
         s.w_act,
         s.w_damp,
-    ]
+        s.w_ext,
+        s.e_kin,
+        s.e_pot,
+    ];
+    x.extend(s.v.iter().chain(&s.shape_x).chain(&s.shape_y));
+    x
 }
 
 /// Runs both implementations, sampling after each step (before the input changes there);
 /// returns, per output, the largest deviation over the run divided by the output's range.
-fn worst_deviation(e: &Experiment) -> [f64; 10] {
+fn worst_deviation(e: &Experiment) -> Vec<f64> {
     let mut sim = Simulation::new(e.params.clone(), 1e-10, 0.0).expect("valid parameters");
     sim.set_input(InputVar::FTipX, e.f_tip[0]);
     sim.set_input(InputVar::FTipY, e.f_tip[1]);
     let mut reference = Model::new(e.params.clone());
     reference.f_tip = e.f_tip;
     let mut y = reference.initial_state();
-    let (mut ours, mut theirs) = (Vec::new(), Vec::new());
+    let (mut a, mut b) = (Vec::new(), Vec::new());
     let mut next = 0;
     for k in 0..=e.steps {
         let t = k as f64 * e.h;
         if k > 0 {
             sim.do_step(e.h).expect("step");
             reference.advance(&mut y, t - e.h, t, 1e-11);
-            let o = sim.outputs();
-            ours.push([
-                o.i,
-                o.q,
-                o.theta_tip,
-                o.x_tip,
-                o.y_tip,
-                o.w_in,
-                o.w_joule,
-                o.e_el,
-                o.w_act,
-                o.w_damp,
-            ]);
-            theirs.push(fields(&reference.sample(&y)));
+            a.push(ours(sim.outputs()));
+            b.push(theirs(&reference.sample(&y)));
         }
         while next < e.inputs.len() && (e.inputs[next].0 - t).abs() < 1e-9 {
             sim.set_input(InputVar::U, e.inputs[next].1);
@@ -88,36 +113,38 @@ fn worst_deviation(e: &Experiment) -> [f64; 10] {
             next += 1;
         }
     }
-    let mut worst = [0.0; 10];
-    for c in 0..10 {
-        let lo = theirs.iter().map(|s| s[c]).fold(f64::INFINITY, f64::min);
-        let hi = theirs
-            .iter()
-            .map(|s| s[c])
-            .fold(f64::NEG_INFINITY, f64::max);
+    let mut worst = vec![0.0; b[0].len()];
+    for (c, worst) in worst.iter_mut().enumerate() {
+        let lo = b.iter().map(|s| s[c]).fold(f64::INFINITY, f64::min);
+        let hi = b.iter().map(|s| s[c]).fold(f64::NEG_INFINITY, f64::max);
         let range = (hi - lo).max(f64::MIN_POSITIVE);
-        for (a, b) in ours.iter().zip(&theirs) {
-            worst[c] = f64::max(worst[c], (a[c] - b[c]).abs() / range);
+        for (x, y) in a.iter().zip(&b) {
+            *worst = f64::max(*worst, (x[c] - y[c]).abs() / range);
         }
     }
     worst
 }
 
+/// Runs `e` and asserts every output within [`TOL`] of its range; prints the deviations.
 fn check(name: &str, e: Experiment) {
     let worst = worst_deviation(&e);
-    let table: Vec<String> = NAMES
+    let names = names();
+    let table: Vec<String> = names
         .iter()
         .zip(&worst)
         .map(|(n, w)| format!("{n} {w:.1e}"))
         .collect();
     println!("{name}: deviation / range: {}", table.join(", "));
-    for (c, w) in worst.iter().enumerate() {
-        assert!(
-            *w < TOL,
-            "{name}: {} deviates by {w:e} of its range",
-            NAMES[c]
-        );
-    }
+    let (c, w) = worst
+        .iter()
+        .enumerate()
+        .fold((0, 0.0), |m, (c, &w)| if w > m.1 { (c, w) } else { m });
+    println!("{name}: largest {} {w:.1e}", names[c]);
+    assert!(
+        w < TOL,
+        "{name}: {} deviates by {w:e} of its range",
+        names[c]
+    );
 }
 
 fn base(n: usize) -> Params {
