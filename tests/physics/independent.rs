@@ -484,13 +484,13 @@ impl Model {
             }
             // The centreline point at arc length s = x: on RFE_0 (along +x) or on bar i.
             let (mut s0, mut pt) = (seg / 2.0, [x, 0.0]);
-            for i in 0..n {
+            for (i, len) in lens.iter().enumerate() {
                 if x > s0 {
-                    let d = (x - s0).min(lens[i]);
+                    let d = (x - s0).min(*len);
                     let e = [ps.phi[i].cos(), ps.phi[i].sin()];
                     pt = [ps.joints[i][0] + d * e[0], ps.joints[i][1] + d * e[1]];
                 }
-                s0 += lens[i];
+                s0 += len;
             }
             shape_x[k] = pt[0];
             shape_y[k] = pt[1];
