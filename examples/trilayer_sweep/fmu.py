@@ -125,6 +125,7 @@ class RunSpec:
     keep_series: bool = False  # return the time series with the result
     run_id: int = 0
     factors: dict = field(default_factory=dict)  # design columns, for the table
+    times: tuple | None = None  # communication points instead of the drive's grid (measured samples)
 
     def resolved_t_end(self) -> float:
         return self.t_end if self.t_end is not None else default_t_end(self.drive, self.settle)
@@ -224,7 +225,12 @@ class FmuRunner:
         coarse = None
         if T and drive.is_piecewise_constant() and not spec.keep_series:
             coarse = min(0.5 * T, 1.0)  # exact for a held input: coarse steps while settling
-        grid = communication_grid(drive, t_end, dt, t_fine_from=fine_from, dt_coarse=coarse)
+        if spec.times is not None:
+            # the measured samples (and the drive's events between them): outputs exactly there
+            jumps, kinks = drive.events(t_end)
+            grid = np.unique(np.clip(np.concatenate([[0.0], spec.times, jumps, kinks, [t_end]]), 0.0, t_end))
+        else:
+            grid = communication_grid(drive, t_end, dt, t_fine_from=fine_from, dt_coarse=coarse)
 
         fmu.setupExperiment(tolerance=spec.tolerance, startTime=0.0, stopTime=t_end)
         self._set_values(spec.params)
@@ -394,7 +400,14 @@ def _to_bool(value) -> bool:
     return bool(value)
 
 
-def simulate(fmu_path, spec: RunSpec) -> dict:
-    """One run with a throw-away runner (examples that need only a few runs)."""
+def simulate(fmu_path, spec: RunSpec, parameter_set=None) -> dict:
+    """One run with a throw-away runner (examples that need only a few runs).
+    ``parameter_set``: an .ssv whose values apply under ``spec.params``."""
     with FmuRunner(fmu_path) as r:
+        if parameter_set is not None:
+            from dataclasses import replace
+
+            from .ssp import parameter_set as load
+
+            spec = replace(spec, params={**load(parameter_set, r.info), **spec.params})
         return r.run(spec)

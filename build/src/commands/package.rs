@@ -138,6 +138,7 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
         .arg(&staging))?;
     let plot = read_bytes(&staging.join("default_experiment.png"))?;
     let icon = read_bytes(&staging.join("model.png"))?;
+    let ls_ref = ls_ref_entries(&staging.join("ls-ref"))?;
     let folders: Vec<Platform> = platforms.to_vec();
     let html3 = docs::index_html_fmi3(
         &DEFAULT_EXPERIMENT,
@@ -182,6 +183,13 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
                 executable: false,
             },
         ]
+        .into_iter()
+        .chain(ls_ref.iter().map(|e| Entry {
+            name: e.name.clone(),
+            data: e.data.clone(),
+            executable: false,
+        }))
+        .collect::<Vec<_>>()
     };
     let mut entries = common(md, html);
     entries.extend(libraries.fmi2);
@@ -206,6 +214,38 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
         started.elapsed().as_secs_f64()
     );
     Ok(fmu)
+}
+
+/// What goes into `extra/org.fmi-standard.fmi-ls-ref/` (FMI-LS-REF): the shipped parameter
+/// sets (.ssv) and their manifest, which also points at the reference result. The Python
+/// package writes them from modelDescription.xml into `dir`
+/// (`examples/trilayer_sweep/parameter_sets.py`); this packs every file it wrote.
+fn ls_ref_entries(dir: &std::path::Path) -> Result<Vec<Entry>> {
+    banner("parameter sets and FMI-LS-REF manifest (python -m trilayer_sweep.parameter_sets)");
+    let _ = std::fs::remove_dir_all(dir);
+    run(venv::python()
+        .args(["-m", "trilayer_sweep.parameter_sets", "--model-description"])
+        .arg(repo_root().join("modelDescription/modelDescription.xml"))
+        .arg("--out")
+        .arg(dir))?;
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|source| Error::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .collect();
+    names.sort();
+    names
+        .into_iter()
+        .map(|n| {
+            Ok(Entry {
+                data: read_bytes(&dir.join(&n))?,
+                name: format!("extra/org.fmi-standard.fmi-ls-ref/{n}"),
+                executable: false,
+            })
+        })
+        .collect()
 }
 
 /// The zip read back (the entries written, store/deflate, no zip64) and FMPy's
