@@ -1,4 +1,5 @@
-"""Command line: ``python -m trilayer_sweep {run,bench,params} ...`` (docs/sweep.md)."""
+"""Command line: ``python -m trilayer_sweep {run,bench,params,fit,fit-bench} ...`` (docs/sweep.md,
+docs/fit.md)."""
 
 from __future__ import annotations
 
@@ -101,6 +102,26 @@ def _parser() -> argparse.ArgumentParser:
     b.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler instead of a LocalCluster")
     b.add_argument("--json", default=None, help="also write the numbers to this JSON file")
 
+    r.add_argument(
+        "--parameter-set", default=None, metavar="SSV", help="an SSP .ssv whose values every run starts from"
+    )
+
+    f = sub.add_parser("fit", help="fit parameters to measurements (docs/fit.md)")
+    f.add_argument("experiments", help="the experiments file (TOML)")
+    f.add_argument("--out", default="out/fit", help="directory of fitted.ssv, fitted.json, report.html (default out/fit)")
+    f.add_argument("--starts", type=int, default=None, help="number of starts (default [fit] starts, else 3)")
+    f.add_argument("--seed", type=int, default=None, help="seed of the Latin-hypercube starts")
+    f.add_argument("--profile", default=None, metavar="PARAMETER", help="also profile the cost along this parameter")
+    f.add_argument("--scheduler", default=None, help="address of an existing Dask scheduler")
+    f.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: all cores)")
+    f.add_argument("--serial", action="store_true", help="run in this process, without Dask")
+
+    fb = sub.add_parser("fit-bench", help="wall time of a 4-parameter fit to two 20 s experiments, 1 and 2 workers")
+    fb.add_argument("--fmu", default=None, help="FMU file (default: $TRILAYER_FMU or target/fmu/TrilayerActuator.fmu)")
+    fb.add_argument("--workers", default="1,2", help="comma list of LocalCluster sizes (default 1,2)")
+    fb.add_argument("--starts", type=int, default=3, help="starts per fit (default 3)")
+    fb.add_argument("--json", default=None, help="also write the numbers to this JSON file")
+
     q = sub.add_parser("params", help="list the FMU's parameters and their start values")
     q.add_argument("--fmu", default=None, help="FMU file (default: $TRILAYER_FMU or target/fmu/TrilayerActuator.fmu)")
     return p
@@ -127,6 +148,10 @@ def cmd_run(a) -> int:
         keep_series=a.timeseries is not None,
         tolerance=a.tolerance,
     )
+    if a.parameter_set:
+        from .ssp import parameter_set
+
+        resolver.nominal_params.update(parameter_set(a.parameter_set, info))
     runs = build_runs(
         resolver,
         [parse_factor(s) for s in a.grid],
@@ -174,6 +199,45 @@ def cmd_bench(a) -> int:
     return 0
 
 
+def cmd_fit(a) -> int:
+    from .fit import FitError, fit, load_fit_file
+    from .fit_report import write_outputs
+
+    try:
+        problem = load_fit_file(a.experiments)
+    except (FitError, KeyError, ValueError) as e:
+        print(f"error: {e}", file=sys.stderr)
+        return 2
+    say = lambda m: print(m, file=sys.stderr)  # noqa: E731
+    res = fit(
+        problem,
+        starts=a.starts,
+        seed=a.seed,
+        profile=a.profile,
+        scheduler=a.scheduler,
+        workers=a.workers,
+        serial=a.serial,
+        progress=say,
+    )
+    paths = write_outputs(res, problem, a.out)
+    print(res.table())
+    print(f"\n{res.message}; s² = {res.chi2_reduced:.4g}, {res.n_runs} runs in {res.seconds:.1f} s")
+    for lbl, why in res.unidentifiable:
+        print(f"not identifiable: {lbl}: {why}")
+    for w in res.warnings:
+        print(f"warning: {w}")
+    print("wrote " + ", ".join(str(p) for p in paths.values()))
+    return 0 if res.success else 1
+
+
+def cmd_fit_bench(a) -> int:
+    from .fit_bench import bench
+
+    fmu = Path(a.fmu) if a.fmu else default_fmu_path()
+    bench(fmu, workers=[int(w) for w in a.workers.split(",")], starts=a.starts, out_json=a.json)
+    return 0
+
+
 def cmd_params(a) -> int:
     info = FmuInfo(Path(a.fmu) if a.fmu else default_fmu_path())
     for n in info.parameters:
@@ -185,7 +249,9 @@ def cmd_params(a) -> int:
 def main(argv=None) -> int:
     a = _parser().parse_args(argv)
     try:
-        return {"run": cmd_run, "bench": cmd_bench, "params": cmd_params}[a.command](a)
+        return {"run": cmd_run, "bench": cmd_bench, "params": cmd_params, "fit": cmd_fit, "fit-bench": cmd_fit_bench}[
+            a.command
+        ](a)
     except (KeyError, ValueError, FileNotFoundError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2

@@ -27,7 +27,7 @@ from .experiments import Experiment, ExperimentError, load_experiment
 from .fmu import FmuInfo, FmuRunner, default_fmu_path
 
 FD_STEP = 1e-3  # forward-difference step in the unit box (central at the optimum)
-FIT_TOLERANCE = 1e-7  # integrator rtol of fit runs: far below the FD step's effect (~1e-3)
+FIT_TOLERANCE = 1e-6  # integrator rtol of fit runs (the FMU default): far below the FD step's effect (~3e-3)
 FAIL_RESIDUAL = 1e3  # a failed run's scaled residuals: the trust region shrinks away from it
 # law coefficients → the parameters bounding the law's argument a (u, −u or 2|u|, docs/model.md §2)
 LAWS = {
@@ -61,7 +61,9 @@ class FitParameter:
         return math.log(p) if self.log else p
 
     def p(self, x):
-        return math.exp(x) if self.log else x
+        if not self.log:
+            return float(x)
+        return math.exp(x) if x < 709.0 else math.inf
 
     @property
     def x_lo(self):

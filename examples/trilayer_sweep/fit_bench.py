@@ -1,0 +1,59 @@
+"""``python -m trilayer_sweep fit-bench``: the wall time of a 4-parameter fit (α, ζ, a σ-law
+factor, a C_V-law factor) to two synthetic 20 s experiments (a ±1 V step and a 1 Hz sine,
+current and a laser spot sampled every 10 ms, 1 % noise) on LocalClusters of 1 and 2
+workers (docs/fit.md, "Speed"). The same fit on each; LocalCluster start-up included."""
+
+from __future__ import annotations
+
+import json
+import tempfile
+import time
+from pathlib import Path
+
+from . import synthetic
+from .fit import fit
+from .fmu import FmuInfo
+
+TRUE_FACTORS = {"alpha": 1.3, "zeta": 0.7, "sigma": 1.25, "C_V": 0.8}
+
+
+def problem_tables(info: FmuInfo, t_end: float = 20.0, dt: float = 0.01):
+    """The bench's (and the fit test's) truth, experiment tables and parameter table."""
+    base = {n: info.start(n) for n in info.parameters}
+    truth = {"alpha": base["alpha"] * TRUE_FACTORS["alpha"], "zeta": base["zeta"] * TRUE_FACTORS["zeta"]}
+    truth.update(
+        synthetic.scaled_laws(
+            info,
+            base,
+            {"c_sigma_top": TRUE_FACTORS["sigma"], "c_sigma_bot": TRUE_FACTORS["sigma"], "c_C_V": TRUE_FACTORS["C_V"]},
+        )
+    )
+    chans = [{"name": "i", "sigma": 5e-5}, {"name": "laser", "spot": 4e-3, "sigma": 3e-5}]
+    step = {"name": "step", "csv": "step.csv", "input": "hold", "channels": chans}
+    sine = {"name": "sine", "csv": "sine.csv", "input": "linear", "channels": chans}
+    params = {
+        "alpha": {"lower": base["alpha"] / 4, "upper": base["alpha"] * 4},
+        "zeta": {"lower": 0.01, "upper": 1.0},
+        "c_sigma_top+c_sigma_bot*": {"lower": 0.25, "upper": 4.0},
+        "c_C_V*": {"lower": 0.25, "upper": 4.0},
+    }
+    inputs = {"step": synthetic.step_input(t_end, dt), "sine": synthetic.sine_input(t_end, dt, 2.0, 1.0)}
+    return truth, [step, sine], params, inputs
+
+
+def bench(fmu, workers=(1, 2), starts: int = 3, t_end: float = 20.0, seed: int = 1, out_json=None) -> dict:
+    info = FmuInfo(fmu)
+    truth, tables, params, inputs = problem_tables(info, t_end)
+    d = Path(tempfile.mkdtemp(prefix="trilayer_fit_bench_"))
+    for k, t in enumerate(tables):
+        synthetic.synthesize(fmu, t, d, truth, seed=seed + k, inputs=inputs[t["name"]])
+    out = {"t_end": t_end, "starts": starts, "parameters": list(params), "runs": {}}
+    for w in workers:
+        t0 = time.perf_counter()
+        res = fit(tables, params, fmu=fmu, base_dir=d, starts=starts, workers=w)
+        el = time.perf_counter() - t0
+        out["runs"][str(w)] = {"wall_s": el, "fit_s": res.seconds, "fmu_runs": res.n_runs, "cost": res.cost}
+        print(f"{w} worker(s): {el:.1f} s wall ({res.n_runs} FMU runs, cost {res.cost:.6g}, {res.message})")
+    if out_json:
+        Path(out_json).write_text(json.dumps(out, indent=2))
+    return out
