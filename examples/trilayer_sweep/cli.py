@@ -108,7 +108,9 @@ def _parser() -> argparse.ArgumentParser:
 
     f = sub.add_parser("fit", help="fit parameters to measurements (docs/fit.md)")
     f.add_argument("experiments", help="the experiments file (TOML)")
-    f.add_argument("--out", default="out/fit", help="directory of fitted.ssv, fitted.json, report.html (default out/fit)")
+    f.add_argument(
+        "--out", default="out/fit", help="directory of fitted.ssv, fitted.json, report.html (default out/fit)"
+    )
     f.add_argument("--starts", type=int, default=None, help="number of starts (default [fit] starts, else 3)")
     f.add_argument("--seed", type=int, default=None, help="seed of the Latin-hypercube starts")
     f.add_argument("--profile", default=None, metavar="PARAMETER", help="also profile the cost along this parameter")

@@ -300,7 +300,7 @@ def load_experiment(d: dict, base_dir: Path, info, base_params: dict) -> Experim
     path = (base_dir / d["csv"]).resolve()
     where = f"{where0} ({path.name})"
     params = dict(d.get("params", {}))
-    for n, v in params.items():
+    for n in params:
         if n not in info.vars or info.vars[n].causality != "parameter":
             raise ExperimentError(f"{where0}: params: {n!r} is not a parameter of the FMU")
     raw = d.get("channels", d.get("channel"))

@@ -105,7 +105,9 @@ def parse_parameters(spec: dict, info: FmuInfo, base: dict) -> list[FitParameter
             try:
                 names = info.expand(b)
             except KeyError:
-                raise FitError(f"unknown parameter {b!r} in {label!r} (see `python -m trilayer_sweep params`)") from None
+                raise FitError(
+                    f"unknown parameter {b!r} in {label!r} (see `python -m trilayer_sweep params`)"
+                ) from None
             if len(names) > 1 and not factor:
                 raise FitError(f"{b!r} is a law of {len(names)} coefficients: fit {b}* (a factor) or {names[0]} ...")
             for n in names:
@@ -448,7 +450,9 @@ def fit(
     if starts < 1:
         raise FitError("starts must be >= 1")
     if profile is not None and profile not in [p.label for p in problem.parameters]:
-        raise FitError(f"profile: {profile!r} is not a fitted parameter ({', '.join(p.label for p in problem.parameters)})")
+        raise FitError(
+            f"profile: {profile!r} is not a fitted parameter ({', '.join(p.label for p in problem.parameters)})"
+        )
     say = progress or (lambda msg: None)
     own = None
     if not serial and client is None:

@@ -55,7 +55,14 @@ def _figure_experiment(e, pred, path: Path):
             d, m = e.measured(c), pred[c.column]
             ax, axr = axes[0, j], axes[1, j]
             ax.plot(t, d, ".", ms=2, color="0.55", label="measured")
-            ax.plot(t, m, "-", lw=1.2, color="C3" if e.validation else "C0", label="validation" if e.validation else "fitted")
+            ax.plot(
+                t,
+                m,
+                "-",
+                lw=1.2,
+                color="C3" if e.validation else "C0",
+                label="validation" if e.validation else "fitted",
+            )
             if not e.mask.all():
                 ax.plot(t[~e.mask], d[~e.mask], ".", ms=2, color="0.85")
             ax.set_title(f"{c.name}" + (f" (spot at {c.spot * 1e3:g} mm)" if c.spot is not None else ""))
@@ -141,7 +148,8 @@ def write_report(result, problem, out: Path) -> Path:
     esc = html.escape
     rows = "".join(
         f"<tr class={'bad' if not p['identifiable'] else 'ok'}><td>{esc(p['label'])}</td><td>{esc(p['scale'])}</td>"
-        f"<td>[{_fmt(p['lower'])}, {_fmt(p['upper'])}]</td><td>{_fmt(p['start'])}</td><td><b>{_fmt(p['fitted'])}</b></td>"
+        f"<td>[{_fmt(p['lower'])}, {_fmt(p['upper'])}]</td><td>{_fmt(p['start'])}</td>"
+        f"<td><b>{_fmt(p['fitted'])}</b></td>"
         f"<td>[{_fmt(p['lower95'])}, {_fmt(p['upper95'])}]</td><td>{esc(p['note'])}</td></tr>"
         for p in result.parameters
     )
@@ -157,6 +165,14 @@ def write_report(result, problem, out: Path) -> Path:
         f"<tr><td>{k + 1}</td><td>{s['cost']:.6g}</td><td>{s['nfev']}</td><td>{esc(s['message'])}</td></tr>"
         for k, s in enumerate(result.starts)
     )
+    figures = "".join(
+        f"<h3>{esc(e.name)}{' (held out for validation)' if e.validation else ''}</h3>"
+        f'<img src="{f}" alt="{esc(e.name)}">'
+        for e, f in figs
+    )
+    prof = ""
+    if result.profile:
+        prof = f'<h2>Profile of {esc(result.profile["parameter"])}</h2><img src="fit_profile.png" alt="profile">'
     body = f"""<!DOCTYPE html>
 <html lang="en"><head><meta charset="utf-8"><title>Fit report</title>
 <style>body{{font-family:sans-serif;max-width:1150px;margin:1.5em auto;color:#222}}
@@ -168,7 +184,8 @@ Cost {result.cost:.6g} over {result.m} residuals, s² = {result.chi2_reduced:.4g
 (1 when the stated noise levels are right); {len(result.starts)} starts, {result.n_runs} FMU runs,
 {result.seconds:.1f} s on {result.workers or "no"} Dask workers{" (serial)" if not result.workers else ""}.</p>
 <h2>Parameters</h2>
-<table><tr><th>parameter</th><th>scale</th><th>bounds</th><th>start</th><th>fitted</th><th>95 % interval</th><th>note</th></tr>
+<table><tr><th>parameter</th><th>scale</th><th>bounds</th><th>start</th><th>fitted</th><th>95 % interval</th>
+<th>note</th></tr>
 {rows}</table>
 <p>Intervals are local (linearised at the optimum, Student t): see docs/fit.md. A factor (name ending in *)
 multiplies every coefficient of the law(s) named.</p>
@@ -176,9 +193,9 @@ multiplies every coefficient of the law(s) named.</p>
 <h3>Warnings</h3><ul>{warn}</ul>
 <h2>Experiments</h2>
 <table><tr><th>experiment</th><th>kind</th><th>use</th><th>channels</th><th>rms residual / σ</th></tr>{exp_rows}</table>
-{"".join(f'<h3>{esc(e.name)}{" (held out)" if e.validation else ""}</h3><img src="{f}" alt="{esc(e.name)}">' for e, f in figs)}
+{figures}
 <h2>Correlation matrix</h2><img src="fit_correlation.png" alt="correlation">
-{'<h2>Profile of ' + esc(result.profile["parameter"]) + '</h2><img src="fit_profile.png" alt="profile">' if result.profile else ""}
+{prof}
 <h2>Starts</h2><table><tr><th>#</th><th>cost</th><th>evaluations</th><th>status</th></tr>{starts}</table>
 </body></html>
 """

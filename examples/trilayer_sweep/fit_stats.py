@@ -68,7 +68,9 @@ class FitResult:
             "correlation": {"labels": self.labels, "matrix": _nan_none(self.correlation)},
             "unidentifiable": [{"parameter": a, "reason": b} for a, b in self.unidentifiable],
             "warnings": self.warnings,
-            "starts": [{k: (list(map(float, v)) if k in ("z", "z0") else v) for k, v in s.items()} for s in self.starts],
+            "starts": [
+                {k: (list(map(float, v)) if k in ("z", "z0") else v) for k, v in s.items()} for s in self.starts
+            ],
             "fit_rms": self.fit_rms,
             "validation_rms": self.validation,
             "profile": self.profile,
@@ -166,7 +168,9 @@ def analyse(problem, ev, best: dict, runs: list) -> FitResult:
     if best["status"] <= 0:
         warnings.append(f"the best start did not converge: {best['message']}")
     if best["failed_runs"]:
-        warnings.append("runs failed during the fit (their residuals were set large): " + " | ".join(best["failed_runs"]))
+        warnings.append(
+            "runs failed during the fit (their residuals were set large): " + " | ".join(best["failed_runs"])
+        )
     if s2 > 4.0:
         warnings.append(
             f"residual variance s² = {s2:.3g} ≫ 1: the model does not reproduce the data to their stated noise"

@@ -26,8 +26,18 @@ SSC_NS = "http://ssp-standard.org/SSP1/SystemStructureCommon"
 TYPES = ("Real", "Integer", "Boolean", "String", "Enumeration", "Binary")
 BASE_UNIT_EXPONENTS = ("kg", "m", "s", "A", "K", "mol", "cd", "rad")
 # version and name (§6.1), id and description (§4.1), the top-level meta data (§4.2)
-SET_ATTRIBUTES = ("version", "name", "id", "description", "author", "fileversion", "copyright", "license",
-                  "generationTool", "generationDateAndTime")
+SET_ATTRIBUTES = (
+    "version",
+    "name",
+    "id",
+    "description",
+    "author",
+    "fileversion",
+    "copyright",
+    "license",
+    "generationTool",
+    "generationDateAndTime",
+)
 _INT = re.compile(r"^[+-]?[0-9]+$")
 _DOUBLE = re.compile(r"^([+-]?([0-9]+(\.[0-9]*)?|\.[0-9]+)([eE][+-]?[0-9]+)?|[+-]?INF|NaN)$")
 
@@ -69,7 +79,9 @@ def ssv_text(name: str, values: dict, info=None, description: str | None = None)
             text = "true" if (v if isinstance(v, bool) else str(v).lower() in ("1", "true")) else "false"
         else:
             typ, text = "String", str(v)
-        lines.append(f'    <ssv:Parameter name={quoteattr(n)}><ssv:{typ} value={quoteattr(text)}{attrs}/></ssv:Parameter>')
+        lines.append(
+            f"    <ssv:Parameter name={quoteattr(n)}><ssv:{typ} value={quoteattr(text)}{attrs}/></ssv:Parameter>"
+        )
     desc = f" description={quoteattr(description)}" if description else ""
     out = [
         '<?xml version="1.0" encoding="UTF-8"?>',
