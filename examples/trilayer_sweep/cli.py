@@ -139,6 +139,11 @@ def cmd_run(a) -> int:
     for v in record:
         if v not in info.vars:
             raise SystemExit(f"--timeseries: the FMU has no variable {v!r}")
+    base_params = None
+    if a.parameter_set:
+        from .ssp import parameter_set
+
+        base_params = parameter_set(a.parameter_set, info)
     resolver = Resolver(
         info,
         Drive(a.waveform, a.vpp, a.freq),
@@ -149,11 +154,8 @@ def cmd_run(a) -> int:
         record=record,
         keep_series=a.timeseries is not None,
         tolerance=a.tolerance,
+        base_params=base_params,
     )
-    if a.parameter_set:
-        from .ssp import parameter_set
-
-        resolver.nominal_params.update(parameter_set(a.parameter_set, info))
     runs = build_runs(
         resolver,
         [parse_factor(s) for s in a.grid],

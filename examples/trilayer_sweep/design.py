@@ -153,6 +153,7 @@ class Resolver:
         record: tuple = (),
         keep_series: bool = False,
         tolerance: float | None = None,
+        base_params: dict | None = None,
     ):
         self.info = info
         self.base = {
@@ -164,7 +165,8 @@ class Resolver:
             "t_end": t_end,
             "dt": dt,
         }
-        self.nominal_params: dict = {}
+        # a parameter set (.ssv) under the fixed values: the nominal point of every factor
+        self.nominal_params: dict = dict(base_params or {})
         self.nominal_inputs: dict = {}
         self.record, self.keep_series, self.tolerance = tuple(record), keep_series, tolerance
         for f in fixed or []:

@@ -179,7 +179,7 @@ def write_report(result, problem, out: Path) -> Path:
 table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:3px 8px;font-size:13px}}
 th{{background:#eee}}tr.bad td{{background:#fde2e2}}.status{{font-size:15px}}img{{max-width:100%}}</style></head>
 <body><h1>Fit of the TrilayerActuator FMU</h1>
-<p class="status"><b>{"converged" if result.success else "NOT converged"}</b>: {esc(result.message)}.
+<p class="status"><b>{"Fitted" if result.success else "NOT converged"}</b> ({esc(result.message)}).
 Cost {result.cost:.6g} over {result.m} residuals, s² = {result.chi2_reduced:.4g}
 (1 when the stated noise levels are right); {len(result.starts)} starts, {result.n_runs} FMU runs,
 {result.seconds:.1f} s on {result.workers or "no"} Dask workers{" (serial)" if not result.workers else ""}.</p>

@@ -148,3 +148,27 @@ def test_libcosim_reads_and_simulates_each_set(fmu_path, tmp_path, name):
     assert obs.last_boolean_values(0, [vr["massless"]]) == [name == "mass-removed"]
     assert abs(theta) > 0.05, theta
     assert (e_kin == 0.0) if name == "mass-removed" else (e_kin > 0.0)
+
+
+def test_simulate_and_the_sweeps_take_an_ssv(fmu_path, tmp_path):
+    import subprocess
+    import sys
+
+    from trilayer_sweep import Drive, RunSpec, simulate
+
+    ssv = _read_set(fmu_path, tmp_path, "mass-removed")
+    spec = RunSpec(drive=Drive("step", vpp=2.0), t_end=0.5)
+    assert np.all(simulate(fmu_path, spec, parameter_set=ssv)["series"]["E_kin"] == 0.0)
+    assert np.max(simulate(fmu_path, spec)["series"]["E_kin"]) > 0.0
+    p = subprocess.run(
+        [sys.executable, "-m", "trilayer_sweep", "run", "--parameter-set", str(ssv), "--set", "zeta=0.5", "--dry-run"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert p.returncode == 0, p.stderr
+    assert "'massless': True" in p.stdout and "'zeta': 0.5" in p.stdout
+    bad = tmp_path / "bad.ssv"
+    bad.write_text(ssv_text("bad", {"zeta": 0.3, "no_such_parameter": 1.0}))
+    with pytest.raises(KeyError, match="no_such_parameter"):
+        simulate(fmu_path, spec, parameter_set=bad)
