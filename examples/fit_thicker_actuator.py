@@ -2,7 +2,7 @@
 law to synthetic "measurements" of a thicker actuator (h_S = 20 µm, h_P = 5 µm, L = 8 mm),
 then check the fit on a held-out experiment and write the report.
 
-    python examples/fit_thicker_actuator.py [--out out/fit_thicker] [--workers 2]
+    python examples/fit_thicker_actuator.py [--out out/fit_thicker] [--workers 2] [--quick]
 
 The measurements are the FMU's own output at known "true" values plus 1 % noise, written as
 CSV next to an experiments file (experiments.toml), which is then fitted exactly as a user's
@@ -24,8 +24,7 @@ TRUE = {"alpha": 1.4, "zeta": 0.6, "sigma": 0.7, "C_V": 1.3}  # factors on the p
 EXPERIMENTS_TOML = """\
 # Experiments of one (synthetic) thicker actuator: docs/fit.md explains every key.
 [fit]
-starts = 3
-profile = "zeta"
+{fit_options}
 
 [parameters.alpha]
 lower = {alpha_lo}
@@ -76,10 +75,13 @@ validation = true          # held out: not fitted, shown in the report
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--out", default="out/fit_thicker")
-    ap.add_argument("--workers", type=int, default=None)
-    ap.add_argument("--fmu", default=None)
+    ap.add_argument("--out", default="out/fit_thicker", help="directory of the data, experiments file and report")
+    ap.add_argument("--workers", type=int, default=None, help="LocalCluster workers (default: one per core)")
+    ap.add_argument("--fmu", default=None, help="FMU file (default: $TRILAYER_FMU or target/fmu/)")
+    ap.add_argument("--quick", action="store_true", help="3 s experiments, one start, no profile (for the tests)")
     a = ap.parse_args()
+    t_end = 3.0 if a.quick else 10.0
+    fit_options = "starts = 1" if a.quick else 'starts = 3\nprofile = "zeta"'
     fmu = Path(a.fmu) if a.fmu else default_fmu_path()
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -91,15 +93,19 @@ def main():
     truth.update(synthetic.scaled_laws(info, base, {"c_sigma_top": TRUE["sigma"], "c_sigma_bot": TRUE["sigma"]}))
     truth.update(synthetic.scaled_laws(info, base, {"c_C_V": TRUE["C_V"]}))
     geometry = "{ " + ", ".join(f"{k} = {v!r}" for k, v in GEOMETRY.items()) + " }"
-    toml = EXPERIMENTS_TOML.format(alpha_lo=base["alpha"] / 4, alpha_hi=base["alpha"] * 4, geometry=geometry)
+    toml = EXPERIMENTS_TOML.format(
+        alpha_lo=base["alpha"] / 4, alpha_hi=base["alpha"] * 4, geometry=geometry, fit_options=fit_options
+    )
     (out / "experiments.toml").write_text(toml)
 
     import tomllib
 
     tables = {t["name"]: t for t in tomllib.loads(toml)["experiment"]}
-    synthetic.synthesize(fmu, tables["step +-1 V"], out, truth, seed=1, inputs=synthetic.step_input(10.0, 0.01))
-    synthetic.synthesize(fmu, tables["sine 1 Hz"], out, truth, seed=2, inputs=synthetic.sine_input(10.0, 0.01))
-    synthetic.synthesize(fmu, tables["strain amplitude vs frequency"], out, truth, seed=3, freqs=[0.3, 1, 3, 10])
+    synthetic.synthesize(fmu, tables["step +-1 V"], out, truth, seed=1, inputs=synthetic.step_input(t_end, 0.01))
+    synthetic.synthesize(fmu, tables["sine 1 Hz"], out, truth, seed=2, inputs=synthetic.sine_input(t_end, 0.01))
+    synthetic.synthesize(
+        fmu, tables["strain amplitude vs frequency"], out, truth, seed=3, freqs=[1, 10] if a.quick else [0.3, 1, 3, 10]
+    )
 
     problem = load_fit_file(out / "experiments.toml")
     res = fit(problem, workers=a.workers, progress=print)

@@ -123,6 +123,13 @@ def _parser() -> argparse.ArgumentParser:
     fb.add_argument("--workers", default="1,2", help="comma list of LocalCluster sizes (default 1,2)")
     fb.add_argument("--starts", type=int, default=3, help="starts per fit (default 3)")
     fb.add_argument("--json", default=None, help="also write the numbers to this JSON file")
+    fb.add_argument(
+        "--coverage",
+        type=int,
+        default=0,
+        metavar="N",
+        help="instead: over N noise draws of the tests' 3 s problem, how often each true value is inside its interval",
+    )
 
     q = sub.add_parser("params", help="list the FMU's parameters and their start values")
     q.add_argument("--fmu", default=None, help="FMU file (default: $TRILAYER_FMU or target/fmu/TrilayerActuator.fmu)")
@@ -238,6 +245,11 @@ def cmd_fit_bench(a) -> int:
     from .fit_bench import bench
 
     fmu = Path(a.fmu) if a.fmu else default_fmu_path()
+    if a.coverage:
+        from .fit_bench import coverage
+
+        coverage(fmu, seeds=a.coverage, out_json=a.json)
+        return 0
     bench(fmu, workers=[int(w) for w in a.workers.split(",")], starts=a.starts, out_json=a.json)
     return 0
 

@@ -57,3 +57,43 @@ def bench(fmu, workers=(1, 2), starts: int = 3, t_end: float = 20.0, seed: int =
     if out_json:
         Path(out_json).write_text(json.dumps(out, indent=2))
     return out
+
+
+def coverage(fmu, seeds: int = 20, t_end: float = 3.0, starts: int = 1, workers=None, out_json=None) -> dict:
+    """How often each true value lies inside its reported 95 % interval over ``seeds``
+    noise draws of the short (3 s) problem of the tests: about 95 % if the intervals are
+    right (binomial: 20 draws give 19 ± 1)."""
+    from .study import close_client, make_client
+
+    info = FmuInfo(fmu)
+    truth, tables, params, inputs = problem_tables(info, t_end)
+    true = {
+        "alpha": truth["alpha"],
+        "zeta": truth["zeta"],
+        "c_sigma_top+c_sigma_bot*": TRUE_FACTORS["sigma"],
+        "c_C_V*": TRUE_FACTORS["C_V"],
+    }
+    inside = {k: 0 for k in true}
+    client = make_client(None, workers)
+    try:
+        for s in range(seeds):
+            d = Path(tempfile.mkdtemp(prefix="trilayer_fit_coverage_"))
+            for k, t in enumerate(tables):
+                synthetic.synthesize(fmu, t, d, truth, seed=1000 + 10 * s + k, inputs=inputs[t["name"]])
+            res = fit(tables, params, fmu=fmu, base_dir=d, starts=starts, client=client)
+            for p in res.parameters:
+                inside[p["label"]] += int(p["lower95"] <= true[p["label"]] <= p["upper95"])
+            print(
+                f"seed {s}: "
+                + ", ".join(
+                    f"{p['label']} {'in' if p['lower95'] <= true[p['label']] <= p['upper95'] else 'OUT'}"
+                    for p in res.parameters
+                )
+            )
+    finally:
+        close_client(client)
+    out = {"seeds": seeds, "t_end": t_end, "inside": inside}
+    print("inside the 95 % interval: " + ", ".join(f"{k} {v}/{seeds}" for k, v in inside.items()))
+    if out_json:
+        Path(out_json).write_text(json.dumps(out, indent=2))
+    return out

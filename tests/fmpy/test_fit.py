@@ -175,3 +175,23 @@ def test_the_command_writes_ssv_json_and_report(fmu, tmp_path, synthetic_data):
     assert j["validation_rms"]["sine"] > 0 and j["profile"]["parameter"] == "c_C_V*"
     html = (out / "report.html").read_text()
     assert "held out" in html and "fit_correlation.png" in html and (out / "fit_profile.png").is_file()
+
+
+def test_the_worked_example_runs_and_recovers_its_truth(fmu, tmp_path):
+    """examples/fit_thicker_actuator.py --quick (docs/fit.md, "Worked example")."""
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[2]
+    p = subprocess.run(
+        [sys.executable, str(root / "examples" / "fit_thicker_actuator.py"), "--quick", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
+    table = p.stdout.split("inside 95 %")[1].split("\n\n")[0]
+    rows = [r.split() for r in table.strip().splitlines()]
+    assert len(rows) == 4 and all(r[-1] == "True" for r in rows), table
+    html = (tmp_path / "report.html").read_text()
+    assert "held out for validation" in html
