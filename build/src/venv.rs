@@ -38,17 +38,17 @@ pub const PACKAGE: Lock = Lock {
     file: "requirements/package.txt",
     purpose: "FMPy and matplotlib, for packaging and the demo",
 };
-/// Dask distributed and pyarrow: the parameter studies of examples/ and `bench`.
+/// Dask distributed, pyarrow and scipy: the parameter studies and the fit of examples/, `bench`.
 pub const EXAMPLES: Lock = Lock {
     name: "examples",
     file: "requirements/examples.txt",
-    purpose: "Dask distributed and pyarrow, for the parameter studies of examples/",
+    purpose: "Dask distributed, pyarrow and scipy, for the parameter studies and the fit of examples/",
 };
-/// pytest, scipy, libcosimpy, ruff: `test`.
+/// pytest, libcosimpy, ruff: `test`.
 pub const TEST: Lock = Lock {
     name: "test",
     file: "requirements/test.txt",
-    purpose: "pytest, scipy, libcosimpy and ruff, for `cargo fmu test`",
+    purpose: "pytest, libcosimpy and ruff, for `cargo fmu test`",
 };
 
 /// Every lock of the project (checked by build/tests/venv.rs: pinned, no package twice).

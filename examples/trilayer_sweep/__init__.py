@@ -1,7 +1,9 @@
-"""trilayer_sweep: drive the TrilayerActuator FMU from Python, and run parameter studies
-of it on Dask distributed (grids, one-at-a-time blocks, Latin hypercubes).
+"""trilayer_sweep: drive the TrilayerActuator FMU from Python, run parameter studies of it
+on Dask distributed (grids, one-at-a-time blocks, Latin hypercubes), and fit its parameters to
+measurements (``trilayer_sweep.fit``, docs/fit.md).
 
-Command line: ``python -m trilayer_sweep run|bench|params`` (docs/sweep.md). Python API:
+Command line: ``python -m trilayer_sweep run|bench|params|fit|fit-bench`` (docs/sweep.md,
+docs/fit.md). Python API:
 
     from trilayer_sweep import Drive, RunSpec, FmuRunner, run_study
     with FmuRunner("target/fmu/TrilayerActuator.fmu") as r:

@@ -195,3 +195,21 @@ def test_the_worked_example_runs_and_recovers_its_truth(fmu, tmp_path):
     assert len(rows) == 4 and all(r[-1] == "True" for r in rows), table
     html = (tmp_path / "report.html").read_text()
     assert "held out for validation" in html
+
+
+def test_a_fit_that_runs_out_of_evaluations_says_so(fmu, synthetic_data):
+    d, _, tables, params = synthetic_data
+    res = fit(tables[:1], {"c_C_V*": params["c_C_V*"]}, fmu=fmu, base_dir=d, starts=1, serial=True, max_nfev=1)
+    assert not res.success
+    assert "did not converge" in res.message and "maximum number of evaluations" in res.message
+    assert any("did not converge" in w for w in res.warnings)
+
+
+def test_a_law_driven_non_physical_inside_its_window_is_reported(fmu, tmp_path):
+    from trilayer_sweep.fit import law_report
+
+    _csv(tmp_path, GOOD)
+    problem = build_problem([_table()], {"c_C_V[0]": {"lower": -1e8, "upper": 2e8}}, fmu=fmu, base_dir=tmp_path)
+    assert law_report(problem.fmu_values([0.5]), problem) == []  # c_C_V[0] = 5e7 (paper: 6.9e7)
+    bad = law_report(problem.fmu_values([0.0]), problem)  # c_C_V[0] = -1e8: C_V(0.5 V) < 0
+    assert len(bad) == 1 and "c_C_V" in bad[0] and "window_fit_min" in bad[0], bad
