@@ -1,15 +1,8 @@
-<<<<<<<< HEAD:tests/fmi2/overhead.rs
-//! Not a test but a measurement (ignored by default; no timed assertions): the cost of a
-//! 1 kHz control-loop step through the C ABI (fmi2SetReal U, fmi2DoStep 1 ms, fmi2GetReal
-//! of all outputs) next to the same step on the safe `Simulation`. Run with
-//! `cargo test --profile opt --test fmi2 overhead:: -- --ignored --nocapture`.
-========
 //! The cost of a 1 kHz control-loop step through the C ABI (fmi2SetReal U, fmi2DoStep
 //! 1 ms, fmi2GetReal of all outputs) next to the same step on the safe `Simulation`:
 //! medians of wall time, a measurement, nothing asserted.
 //!
 //! `cargo bench --bench abi_overhead`.
->>>>>>>> tests:benches/abi_overhead.rs
 
 use trilayer_fmu::model::Params;
 use trilayer_fmu::simulation::Simulation;
