@@ -1,5 +1,5 @@
 //! The FMI 2.0 C ABI as an importer sees it: the types of `fmi2TypesPlatform.h` and
-//! `fmi2FunctionTypes.h`, and the 34 functions of `fmi2Functions.h` declared `extern "C"`.
+//! `fmi2FunctionTypes.h`, and the functions of `fmi2Functions.h` declared `extern "C"`.
 //! The declarations resolve to the FMU's `#[no_mangle]` exports, which the test binary
 //! links through the FMU's rlib: the tests call exactly the symbols an importer loads,
 //! never the FMU's Rust modules (those are private).

@@ -1,5 +1,5 @@
 //! The FMI 3.0 C ABI as an importer sees it: the types of `fmi3PlatformTypes.h` and
-//! `fmi3FunctionTypes.h`, and the 75 functions of `fmi3Functions.h` declared `extern "C"`,
+//! `fmi3FunctionTypes.h`, and the functions of `fmi3Functions.h` declared `extern "C"`,
 //! resolved (as in [`crate::abi2`]) to the FMU's `#[no_mangle]` exports linked through its
 //! rlib. `fmi3Boolean` and `fmi3Clock` are C `bool`, which Rust's `bool` is.
 //!

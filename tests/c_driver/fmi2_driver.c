@@ -1,5 +1,5 @@
 /* A minimal FMI 2.0 Co-Simulation importer in C: loads the FMU's shared library with
- * dlopen (POSIX) or LoadLibrary (Windows), resolves all 34 functions, runs the default
+ * dlopen (POSIX) or LoadLibrary (Windows), resolves every function, runs the default
  * experiment and an FMU-state serialize -> deserialize -> replay, and prints the results
  * as exact bit patterns, so that the output of two platforms can be compared byte for
  * byte (build/src/platforms/testing.rs does).
@@ -87,7 +87,7 @@ typedef fmi2Status (*DeSerializeFMUstate)(fmi2Component, const fmi2Byte *, size_
                                           fmi2FMUstate *);
 typedef const char *(*GetString)(void);
 
-/* The 34 functions of FMI 2.0 common + Co-Simulation. */
+/* Every function of FMI 2.0 common + Co-Simulation, in the order of fmi2FunctionTypes.h. */
 static const char *const FUNCTION_NAMES[] = {
     "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
     "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",

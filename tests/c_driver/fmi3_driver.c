@@ -1,6 +1,6 @@
 /* A minimal FMI 3.0 Co-Simulation importer in C, the counterpart of fmi2_driver.c: loads
- * the FMU's shared library with dlopen (POSIX) or LoadLibrary (Windows), resolves all 75
- * functions of fmi3Functions.h, runs the default experiment and an FMU-state serialize ->
+ * the FMU's shared library with dlopen (POSIX) or LoadLibrary (Windows), resolves every
+ * function of fmi3Functions.h, runs the default experiment and an FMU-state serialize ->
  * deserialize -> replay (into a fresh instance that was never initialized), and prints the
  * results as exact bit patterns in the same lines as fmi2_driver, so that its output can
  * be compared with the FMI 2.0 driver's (same experiment lines) and across platforms
@@ -81,7 +81,7 @@ typedef fmi3Status (*DeserializeFMUState)(fmi3Instance, const fmi3Byte *, size_t
                                           fmi3FMUState *);
 typedef const char *(*GetString)(void);
 
-/* The 75 functions of fmi3Functions.h. */
+/* Every function of fmi3Functions.h, in the header's order. */
 static const char *const FUNCTION_NAMES[] = {
     "fmi3GetVersion", "fmi3SetDebugLogging", "fmi3InstantiateModelExchange",
     "fmi3InstantiateCoSimulation", "fmi3InstantiateScheduledExecution", "fmi3FreeInstance",

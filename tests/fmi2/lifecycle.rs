@@ -1,4 +1,4 @@
-//! The FMU through its C ABI as an importer drives it: life cycle, every one of the 34
+//! The FMU through its C ABI as an importer drives it: life cycle, every one of the
 //! functions, the logger contract, parameters and inputs, fmi2DoStep's time handling —
 //! and outputs bit-identical to the safe core's `Simulation` run of the same experiment.
 
