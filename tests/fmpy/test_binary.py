@@ -1,6 +1,7 @@
 """The packaged binary itself: binaries/linux64/TrilayerActuator.so, loaded with dlopen
 (ctypes.CDLL) straight from the unzipped FMU, resolves every function of FMI 2.0
-common + Co-Simulation (the list below, transcribed from fmi2FunctionTypes.h), and reports the version and platform the standard asks."""
+common + Co-Simulation (the list below, transcribed from fmi2FunctionTypes.h), and reports
+the version and platform the standard asks."""
 
 import ctypes
 import os
