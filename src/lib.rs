@@ -9,19 +9,24 @@
 //!   parameters, experiment, inputs, numerics (model + solver, outputs computed when read)
 //!   and the one FMU-state codec; its errors are [`simulation::SimError`];
 //! - [`model`]: the physics (docs/model.md), usable without FMI: [`model::Params`],
-//!   [`model::Outputs`], the inputs ([`model::InputVar`], [`model::Input`]) and
-//!   [`model::Actuator`], the model as an [`solver::OdeSystem`];
+//!   [`model::Outputs`], the inputs ([`model::InputVar`], [`model::Input`],
+//!   [`model::SquareWave`]) and [`model::Actuator`], the model as an [`solver::OdeSystem`];
 //! - [`solver`]: the stiff Rosenbrock integrator [`solver::Rodas4`], which knows no physics,
 //!   for any [`solver::OdeSystem`] (also one of your own, e.g. a [`solver::DenseSystem`]);
-//! - [`variables`]: every FMI variable, written once; [`interface`]: the other interface
-//!   facts (model identifier, version, capabilities, the default experiment and its drive,
-//!   the log categories, the exported C functions);
+//! - [`variables`]: every FMI variable, written once (with the GUID, each version's type
+//!   names and FMI 3.0's `time`); [`interface`]: the other interface facts (model
+//!   identifier, version, capabilities, the default experiment, the log categories, the
+//!   instantiation token, the exported C functions of both versions);
 //! - [`fnv`]: the FNV-1a hash (GUID, FMU-state checksum).
 //!
-//! The C ABIs of FMI 2.0 and FMI 3.0 (`src/fmi2/`, `src/fmi3/`, one library exports both)
-//! have no Rust API: an importer, and the tests, reach them through the exported symbols
-//! only. They are the only modules allowed raw-pointer code and know no physics; every
-//! other module carries `#![forbid(unsafe_code)]`.
+//! The C ABIs of FMI 2.0 and FMI 3.0 (one library exports both) have no Rust API: an
+//! importer, and the tests, reach them through the exported symbols only. `src/fmi/` is
+//! their FMI-neutral core, written once (status, handles, argument helpers, the guard,
+//! log filter, instance life cycle, get/set rules, capabilities, FMU-state envelope);
+//! `src/fmi2/` and `src/fmi3/` hold only what differs (C types, exports, call-order tables,
+//! status casts) and neither names the other (ARCHITECTURE.md). These three are the only
+//! modules allowed raw-pointer code and know no physics; the safe parts of them, and every
+//! other module, carry `#![forbid(unsafe_code)]`.
 
 #![warn(missing_docs)]
 

@@ -18,6 +18,8 @@
 //! `fmi2FreeInstance` is not in the table: it frees in every state, because refusing it
 //! would leak the instance.
 
+#![forbid(unsafe_code)]
+
 use crate::fmi::version::Machine;
 
 /// A state of the Co-Simulation state machine.

@@ -25,6 +25,8 @@
 //! state here so that their body can say *why* they do not apply, instead of a bare
 //! "illegal call sequence"; they return fmi3Error, so the error rule applies to them too.
 
+#![forbid(unsafe_code)]
+
 use crate::fmi::version::Machine;
 
 /// A state of the Co-Simulation state machine (those this FMU can reach).
