@@ -2,7 +2,7 @@
 //! fmi3Reset recovers; the tolerance of fmi3EnterInitializationMode overrides rtol;
 //! fmi3DoStep's outputs; the unsupported interface types; logging with loggingOn.
 
-use std::ptr::null;
+use std::ptr::{null, null_mut};
 
 use trilayer_fmu::variables::time_value_reference;
 use trilayer_testkit::abi3::*;
@@ -133,6 +133,32 @@ fn other_interface_types_are_refused_with_the_reason() {
     assert!(f
         .last_message()
         .starts_with("fmi3EnterEventMode: not provided: this FMU has no Event Mode"));
+}
+
+/// The capabilities the modelDescription declares are enforced by the FMI 3.0 layer too,
+/// named as FMI 3.0 spells them.
+#[test]
+fn undeclared_capabilities_are_refused_by_name() {
+    let f = Fmu3::new("caps");
+    f.init();
+    // SAFETY: a live instance; no array is read.
+    let st = unsafe {
+        fmi3GetDirectionalDerivative(f.c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
+    };
+    assert_eq!(st, fmi3Error);
+    assert_eq!(
+        f.last_message(),
+        "fmi3GetDirectionalDerivative: not provided: the modelDescription declares providesDirectionalDerivatives=\"false\""
+    );
+    assert_eq!(f.reset(), fmi3OK);
+    f.init();
+    // SAFETY: as above.
+    let st = unsafe { fmi3GetOutputDerivatives(f.c, null(), 0, null(), null_mut(), 0) };
+    assert_eq!(st, fmi3Error);
+    assert_eq!(
+        f.last_message(),
+        "fmi3GetOutputDerivatives: not provided: the modelDescription declares maxOutputDerivativeOrder=\"0\""
+    );
 }
 
 #[test]
