@@ -117,3 +117,25 @@ impl Version for Fmi2 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::capabilities::require;
+
+    #[test]
+    fn the_version_has_a_state_magic_and_names_its_capabilities() {
+        assert!(crate::interface::FMU_STATE_MAGICS
+            .iter()
+            .any(|(standard, _)| *standard == Fmi2::STANDARD));
+        assert!(require::<Fmi2>(Capability::FmuState).is_ok());
+        let e = require::<Fmi2>(Capability::DirectionalDerivative).unwrap_err();
+        assert_eq!(
+            e.message,
+            format!(
+                "not provided: the modelDescription declares {}=\"false\"",
+                Fmi2::attribute(Capability::DirectionalDerivative)
+            )
+        );
+    }
+}

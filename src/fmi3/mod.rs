@@ -99,3 +99,25 @@ impl Version for Fmi3 {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fmi::capabilities::require;
+
+    #[test]
+    fn the_version_has_a_state_magic_and_names_its_capabilities() {
+        assert!(crate::interface::FMU_STATE_MAGICS
+            .iter()
+            .any(|(standard, _)| *standard == Fmi3::STANDARD));
+        assert!(require::<Fmi3>(Capability::FmuState).is_ok());
+        let e = require::<Fmi3>(Capability::DirectionalDerivative).unwrap_err();
+        assert_eq!(
+            e.message,
+            format!(
+                "not provided: the modelDescription declares {}=\"false\"",
+                Fmi3::attribute(Capability::DirectionalDerivative)
+            )
+        );
+    }
+}
