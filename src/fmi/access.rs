@@ -30,30 +30,49 @@ pub enum Target {
     Var(&'static Variable),
 }
 
-/// What `vr` names, checked to be of the type `want` (the version's type name) the
-/// function handles.
-pub fn lookup<V: Version>(vr: u32, want: &str) -> Result<Target, Failure> {
+/// What `vr` names, checked to be of the type `want` the function handles (compared as
+/// types, not as names: this runs for every value reference of every call).
+pub fn lookup<V: Version>(vr: u32, want: VarType) -> Result<Target, Failure> {
     if V::HAS_TIME && vr == time_value_reference() {
-        let have = V::type_name(VarType::Real);
-        return if want == have {
+        return if want == VarType::Real {
             Ok(Target::Time)
         } else {
-            Err(Failure::error(format!(
-                "variable time (value reference {vr}) is {have}, not {want}"
-            )))
+            Err(wrong_type::<V>(
+                vr,
+                "time",
+                VarType::Real,
+                V::type_name(want),
+            ))
         };
     }
-    let v = variables()
-        .get(vr as usize)
-        .ok_or_else(|| Failure::error(format!("unknown value reference {vr}")))?;
-    let have = V::type_name(v.ty);
-    if have != want {
-        return Err(Failure::error(format!(
-            "variable {} (value reference {vr}) is {have}, not {want}",
-            v.name
-        )));
+    let v = variables().get(vr as usize).ok_or_else(|| unknown(vr))?;
+    if v.ty != want {
+        return Err(wrong_type::<V>(vr, &v.name, v.ty, V::type_name(want)));
     }
     Ok(Target::Var(v))
+}
+
+/// The refusal of `vr` by a function of a type (`want`, the version's name) that no
+/// variable of this FMU has: `vr` is unknown or of another type.
+pub fn refuse_type<V: Version>(vr: u32, want: &str) -> Failure {
+    if V::HAS_TIME && vr == time_value_reference() {
+        return wrong_type::<V>(vr, "time", VarType::Real, want);
+    }
+    match variables().get(vr as usize) {
+        None => unknown(vr),
+        Some(v) => wrong_type::<V>(vr, &v.name, v.ty, want),
+    }
+}
+
+fn unknown(vr: u32) -> Failure {
+    Failure::error(format!("unknown value reference {vr}"))
+}
+
+fn wrong_type<V: Version>(vr: u32, name: &str, have: VarType, want: &str) -> Failure {
+    Failure::error(format!(
+        "variable {name} (value reference {vr}) is {}, not {want}",
+        V::type_name(have)
+    ))
 }
 
 fn no_value(vr: u32) -> Failure {
@@ -98,7 +117,7 @@ impl<V: Version> Instance<V> {
     /// Get Real (FMI 2.0) / Float64 (FMI 3.0).
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> FmiResult {
         V::check_lengths(vrs.len(), out.len())?;
-        let want = V::type_name(VarType::Real);
+        let want = VarType::Real;
         // Two passes over the table (an index each), so that nothing is allocated per call.
         let mut need_sim = false;
         for &vr in vrs {
@@ -128,7 +147,7 @@ impl<V: Version> Instance<V> {
     /// Set Real / Float64; an input far outside the physical scale is a Warning.
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> FmiResult {
         V::check_lengths(vrs.len(), values.len())?;
-        let want = V::type_name(VarType::Real);
+        let want = VarType::Real;
         for (&vr, &x) in vrs.iter().zip(values) {
             let v = self.check_settable(lookup::<V>(vr, want)?, vr)?;
             if !x.is_finite() {
@@ -154,7 +173,7 @@ impl<V: Version> Instance<V> {
     /// Get Integer / Int32.
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> FmiResult {
         V::check_lengths(vrs.len(), out.len())?;
-        let want = V::type_name(VarType::Integer);
+        let want = VarType::Integer;
         for &vr in vrs {
             lookup::<V>(vr, want)?;
         }
@@ -173,7 +192,7 @@ impl<V: Version> Instance<V> {
     /// Set Integer / Int32.
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> FmiResult {
         V::check_lengths(vrs.len(), values.len())?;
-        let want = V::type_name(VarType::Integer);
+        let want = VarType::Integer;
         for &vr in vrs {
             self.check_settable(lookup::<V>(vr, want)?, vr)?;
         }
@@ -190,7 +209,7 @@ impl<V: Version> Instance<V> {
     /// Get Boolean, as the version's C boolean (`fmi2Boolean` int, `fmi3Boolean` byte).
     pub fn get_boolean<B: From<bool>>(&mut self, vrs: &[u32], out: &mut [B]) -> FmiResult {
         V::check_lengths(vrs.len(), out.len())?;
-        let want = V::type_name(VarType::Boolean);
+        let want = VarType::Boolean;
         for &vr in vrs {
             lookup::<V>(vr, want)?;
         }
@@ -213,7 +232,7 @@ impl<V: Version> Instance<V> {
         values: &[B],
     ) -> FmiResult {
         V::check_lengths(vrs.len(), values.len())?;
-        let want = V::type_name(VarType::Boolean);
+        let want = VarType::Boolean;
         for &vr in vrs {
             self.check_settable(lookup::<V>(vr, want)?, vr)?;
         }

@@ -39,7 +39,7 @@ impl Instance {
         // All or nothing without allocating: check into a copy, commit it at the end.
         let mut slopes = InputVar::ALL.map(|w| self.core.input_derivative(w));
         for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
-            let Target::Var(v) = lookup::<Fmi2>(vr, VarType::Real.fmi_name())? else {
+            let Target::Var(v) = lookup::<Fmi2>(vr, VarType::Real)? else {
                 return Err(Failure::error(format!("internal: value reference {vr}")));
             };
             let Slot::Input(which) = v.slot else {

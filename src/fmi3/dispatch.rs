@@ -9,7 +9,7 @@
 
 #![forbid(unsafe_code)]
 
-use crate::fmi::access::lookup;
+use crate::fmi::access::refuse_type;
 use crate::fmi::status::{Failure, FmiResult, Status};
 
 use super::Fmi3;
@@ -29,11 +29,6 @@ pub fn check_n_values(n_vr: usize, n_values: usize) -> Result<(), Failure> {
 pub fn no_variables_of(want: &str, vrs: &[u32]) -> FmiResult {
     match vrs.first() {
         None => Ok(Status::Ok),
-        Some(&vr) => match lookup::<Fmi3>(vr, want) {
-            Err(e) => Err(e),
-            Ok(_) => Err(Failure::error(format!(
-                "this FMU has no {want} variables (value reference {vr})"
-            ))),
-        },
+        Some(&vr) => Err(refuse_type::<Fmi3>(vr, want)),
     }
 }
