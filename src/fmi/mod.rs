@@ -31,6 +31,9 @@ pub mod status;
 pub mod version;
 
 #[cfg(test)]
+mod toy;
+
+#[cfg(test)]
 mod tests {
     use std::path::Path;
 
