@@ -10,7 +10,8 @@
 //! - `fmi2Set*` of inputs is accepted in `instantiated` (the spec's `instantiated` row
 //!   already allows `initial=exact|approx`, and importers set inputs there too).
 //!
-//! Which *variable* may be set in which state is decided per variable in `dispatch.rs`.
+//! Which *variable* may be set in which state is decided per variable by the neutral rules
+//! (`src/fmi/access.rs`).
 //!
 //! The check itself, and what an illegal call logs, is the neutral guard's
 //! (`src/fmi/guard.rs`); this file is the FMI 2.0 data it reads.

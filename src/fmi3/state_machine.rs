@@ -18,7 +18,7 @@
 //! `fmi3Get*` is also accepted in `instantiated` (start values, parameters and the initial
 //! outputs computed from them), and `fmi3Set*` of inputs in `instantiated`, which the
 //! standard allows anyway. Which *variable* may be set in which state is decided per
-//! variable in `dispatch.rs`.
+//! variable by the neutral rules (`src/fmi/access.rs`).
 //!
 //! Functions the FMU does not provide (Model Exchange, Scheduled Execution, clocks,
 //! configuration mode, event mode, derivatives, dependencies) are allowed in every live
