@@ -6,8 +6,8 @@ parameters are mapped to the unit box, z = (x − x_lo)/(x_hi − x_lo) with x =
 parameter and x = p otherwise, so one finite-difference step (``FD_STEP`` in z) suits all of
 them. Every simulation, and every column of the forward-difference Jacobian, is one FMU run;
 the runs of one residual or Jacobian evaluation go out together to Dask (or run serially).
-The fit is started from the given initial point and from Latin-hypercube points of the box;
-the lowest cost wins.
+The fit is started from the given initial point and from Latin-hypercube points of the box
+(side by side on Dask, one thread each); the lowest cost wins.
 
 Uncertainty (:mod:`trilayer_sweep.fit_stats`): from a central-difference Jacobian at the
 optimum, cov = s²·(JᵀJ)⁺ with s² = Σr²/(m − p).
@@ -16,6 +16,7 @@ optimum, cov = s²·(JᵀJ)⁺ with s² = Σr²/(m − p).
 from __future__ import annotations
 
 import math
+import threading
 import time
 import tomllib
 from dataclasses import dataclass, field
@@ -236,15 +237,16 @@ class Evaluator:
 
             self.plugin = register_fmu(client, problem.fmu)
         self.n_runs = 0
-        self.run_seconds = 0.0
         self.cache: dict = {}
+        self.lock = threading.Lock()
 
     def close(self):
         if self.runner is not None:
             self.runner.close()
 
     def _run(self, specs):
-        self.n_runs += len(specs)
+        with self.lock:
+            self.n_runs += len(specs)
         if self.runner is not None:
             return [self.runner.run_safe(s) for s in specs]
         from .worker import run_batch_on_worker
@@ -271,9 +273,7 @@ class Evaluator:
                 ss = e.specs(values, self.problem.tolerance)
                 where.append((i, e, len(specs), len(ss)))
                 specs += ss
-        t0 = time.perf_counter()
         outs = self._run(specs) if specs else []
-        self.run_seconds += time.perf_counter() - t0
         results = [{"r": [], "pred": {}, "failed": [], "warnings": []} for _ in todo]
         for i, e, k0, n in where:
             chunk = outs[k0 : k0 + n]
@@ -462,10 +462,17 @@ def fit(
     t0 = time.perf_counter()
     ev = Evaluator(problem, client=client, serial=serial)
     try:
-        runs = []
-        for k, z0 in enumerate(_starts(problem, starts, seed)):
-            r = run_least_squares(ev, z0, max_nfev=max_nfev)
-            runs.append(r)
+        points = _starts(problem, starts, seed)
+        if serial or len(points) == 1:
+            runs = [run_least_squares(ev, z0, max_nfev=max_nfev) for z0 in points]
+        else:
+            # the starts side by side, so that the workers are busy while one start waits for
+            # its slowest run; each start's path is the same as alone (results are cached by z)
+            from concurrent.futures import ThreadPoolExecutor
+
+            with ThreadPoolExecutor(len(points)) as pool:
+                runs = list(pool.map(lambda z0: run_least_squares(ev, z0, max_nfev=max_nfev), points))
+        for k, r in enumerate(runs):
             say(f"start {k + 1}/{starts}: cost {r['cost']:.6g} after {r['nfev']} evaluations, {r['message']}")
         best = min(runs, key=lambda r: r["cost"])
         result = fit_stats.analyse(problem, ev, best, runs)
