@@ -237,6 +237,7 @@ class Evaluator:
 
             self.plugin = register_fmu(client, problem.fmu)
         self.n_runs = 0
+        self.cpu_seconds = 0.0  # the FMU runs' own CPU time (their threads), summed
         self.cache: dict = {}
         self.lock = threading.Lock()
 
@@ -275,6 +276,8 @@ class Evaluator:
                 specs += ss
         outs = self._run(specs) if specs else []
         results = [{"r": [], "pred": {}, "failed": [], "warnings": []} for _ in todo]
+        with self.lock:
+            self.cpu_seconds += sum(o["row"].get("cpu_s", 0.0) for o in outs)
         for i, e, k0, n in where:
             chunk = outs[k0 : k0 + n]
             res = results[i]
@@ -480,6 +483,7 @@ def fit(
             result.profile = fit_stats.profile(problem, ev, result, profile, max_nfev=max(10, max_nfev // 2))
         result.seconds = time.perf_counter() - t0
         result.n_runs = ev.n_runs
+        result.extra["run_cpu_s"] = ev.cpu_seconds
         result.workers = 0 if serial else len(client.scheduler_info().get("workers", {}))
         return result
     finally:

@@ -6,6 +6,7 @@ workers (docs/fit.md, "Speed"). The same fit on each; LocalCluster start-up incl
 from __future__ import annotations
 
 import json
+import os
 import tempfile
 import time
 from pathlib import Path
@@ -52,8 +53,20 @@ def bench(fmu, workers=(1, 2), starts: int = 3, t_end: float = 20.0, seed: int =
         t0 = time.perf_counter()
         res = fit(tables, params, fmu=fmu, base_dir=d, starts=starts, workers=w)
         el = time.perf_counter() - t0
-        out["runs"][str(w)] = {"wall_s": el, "fit_s": res.seconds, "fmu_runs": res.n_runs, "cost": res.cost}
-        print(f"{w} worker(s): {el:.1f} s wall ({res.n_runs} FMU runs, cost {res.cost:.6g}, {res.message})")
+        cpu = res.extra["run_cpu_s"]
+        load = os.getloadavg()[0]
+        out["runs"][str(w)] = {
+            "wall_s": el,
+            "fit_s": res.seconds,
+            "fmu_runs": res.n_runs,
+            "run_cpu_s": cpu,
+            "load_avg_1min_after": load,
+            "cost": res.cost,
+        }
+        print(
+            f"{w} worker(s): {el:.1f} s wall, {res.n_runs} FMU runs of {cpu:.1f} s CPU in all,"
+            f" cost {res.cost:.6g}, {res.message} (load average {load:.1f} after)"
+        )
     if out_json:
         Path(out_json).write_text(json.dumps(out, indent=2))
     return out
