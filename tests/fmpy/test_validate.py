@@ -16,6 +16,10 @@ ENTRIES = {
     "documentation/index.html",
     "documentation/default_experiment.png",
     "extra/reference/default_experiment.csv",
+    # FMI-LS-REF: the shipped parameter sets and their manifest (tests/fmpy/test_parameter_sets.py)
+    "extra/org.fmi-standard.fmi-ls-ref/fmi-ls-manifest.xml",
+    "extra/org.fmi-standard.fmi-ls-ref/paper.ssv",
+    "extra/org.fmi-standard.fmi-ls-ref/mass-removed.ssv",
 } | binary_entries()
 
 
