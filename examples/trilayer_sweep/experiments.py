@@ -174,14 +174,19 @@ class Experiment:
                 out[c.column] = y
             return out
         ch = self.channels[0]
-        amp, ph = [], []
+        amp, ph, drift = [], [], []
         L = float(self.params.get("L", self._L))
         for f, s in zip(self.freq, series_list):
             y = spot_y(s, ch.spot, L) if ch.spot is not None else np.asarray(s[ch.name])
-            a, p = first_harmonic(np.asarray(s["time"]), y, float(f))
+            t = np.asarray(s["time"])
+            a, p = first_harmonic(t, y, float(f))
+            # periodic steady state: the period half a period earlier has the same amplitude
+            m = t <= t[-1] - 0.5 / float(f) + 1e-9 / float(f)
+            a0, _ = first_harmonic(t[m], y[m], float(f))
             amp.append(a)
             ph.append(p)
-        return {"amplitude": np.asarray(amp), "phase": np.asarray(ph)}
+            drift.append(abs(a - a0) / a if a > 0 else 0.0)
+        return {"amplitude": np.asarray(amp), "phase": np.asarray(ph), "period_change": np.asarray(drift)}
 
     def residuals(self, pred: dict) -> np.ndarray:
         """Scaled residuals (model − data)·weight/σ of the fitted samples."""

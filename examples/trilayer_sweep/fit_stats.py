@@ -23,6 +23,7 @@ import numpy as np
 
 RCOND = 1e-9
 CORR_LIMIT = 0.95
+STEADY_LIMIT = 0.005  # a frequency row's amplitude may differ by 0.5 % between windows T/2 apart
 
 
 @dataclass
@@ -194,6 +195,14 @@ def analyse(problem, ev, best: dict, runs: list) -> FitResult:
                 rr = e.residuals(out["pred"][e.name])
                 val[e.name] = float(np.sqrt(np.mean(rr**2)))
         warnings += [f"validation run failed: {f}" for f in out["failed"]]
+    for e in problem.experiments:
+        ch = preds.get(e.name, {}).get("period_change") if e.kind == "frequency" else None
+        if ch is not None and np.max(ch) > STEADY_LIMIT:
+            k = int(np.argmax(ch))
+            warnings.append(
+                f"{e.name}: at {e.freq[k]:g} Hz the amplitude still changes by {100 * ch[k]:.2g} % from the window"
+                f" to half a period earlier: not yet at periodic steady state (raise settle above {e.settle:g} s)"
+            )
     converged = [s for s in runs if s["status"] > 0]
     success = best["status"] > 0 and not best["failed_runs"]
     msg = best["message"] if success else "the fit did not converge: " + best["message"]

@@ -213,3 +213,26 @@ def test_a_law_driven_non_physical_inside_its_window_is_reported(fmu, tmp_path):
     assert law_report(problem.fmu_values([0.5]), problem) == []  # c_C_V[0] = 5e7 (paper: 6.9e7)
     bad = law_report(problem.fmu_values([0.0]), problem)  # c_C_V[0] = -1e8: C_V(0.5 V) < 0
     assert len(bad) == 1 and "c_C_V" in bad[0] and "window_fit_min" in bad[0], bad
+
+
+def test_a_frequency_response_is_fitted_and_its_steady_state_checked(fmu, info, tmp_path):
+    """A strain amplitude and phase table (Fig. 14b-like) fitted alone: the C_V factor is
+    recovered; with too short a settling time the fit says the runs were not periodic yet."""
+    base = {n: info.start(n) for n in info.parameters}
+    truth = synthetic.scaled_laws(info, base, {"c_C_V": 0.8})
+    table = {
+        "name": "fr",
+        "kind": "frequency",
+        "csv": "fr.csv",
+        "vpp": 2.0,
+        "sigma_phase": 1.0,
+        "channel": {"name": "strain", "sigma": 2e-5},
+    }
+    synthetic.synthesize(fmu, table, tmp_path, truth, seed=5, freqs=[0.5, 1, 3, 10])
+    params = {"c_C_V*": {"lower": 0.25, "upper": 4.0}}
+    res = fit([table], params, fmu=fmu, base_dir=tmp_path, starts=1, serial=True)
+    p = res.parameters[0]
+    assert res.success and p["lower95"] <= 0.8 <= p["upper95"], res.table()
+    assert not [w for w in res.warnings if "steady state" in w], res.warnings
+    short = fit([dict(table, settle=0.3)], params, fmu=fmu, base_dir=tmp_path, starts=1, serial=True, max_nfev=3)
+    assert [w for w in short.warnings if "not yet at periodic steady state" in w], short.warnings
