@@ -143,7 +143,7 @@ def test_an_experiments_file_with_an_unknown_key_is_refused(fmu, tmp_path):
 
 
 def test_the_command_writes_ssv_json_and_report(fmu, tmp_path, synthetic_data):
-    """`python -m trilayer_sweep fit FILE` end to end (one start, serial, one parameter)."""
+    """`python -m trilayer fit FILE` end to end (one start, serial, one parameter)."""
     import json
     import subprocess
     import sys
@@ -160,7 +160,8 @@ def test_the_command_writes_ssv_json_and_report(fmu, tmp_path, synthetic_data):
     )
     out = tmp_path / "out"
     p = subprocess.run(
-        [sys.executable, "-m", "trilayer_sweep", "fit", str(tmp_path / "exp.toml"), "--out", str(out), "--serial"],
+        # `trilayer` is the package's short name: the same command line
+        [sys.executable, "-m", "trilayer", "fit", str(tmp_path / "exp.toml"), "--out", str(out), "--serial"],
         capture_output=True,
         text=True,
         timeout=300,
