@@ -7,7 +7,7 @@ first, the scratch worktree is a checkout of HEAD.
     python3 tests/physics/mutants.py              # every mutant (about a minute each)
     python3 tests/physics/mutants.py mass alpha   # the mutants whose name contains a word
 
-docs/testing.md has the table it printed last.
+docs/testing.md summarizes its last run.
 """
 
 import os
