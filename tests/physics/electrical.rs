@@ -29,16 +29,20 @@ fn lumped_rc_with_constant_laws_is_an_exponential() {
     let i0 = sim.outputs().i;
     assert!((i0 - u / r).abs() < 1e-12 * (u / r), "{i0} vs {}", u / r);
     let dt = tau / 20.0;
+    let (mut worst_i, mut worst_q) = (0.0f64, 0.0f64);
     for k in 1..=100 {
         sim.do_step(dt).unwrap();
         let t = k as f64 * dt;
         let exact = u / r * (-t / tau).exp();
         let i = sim.outputs().i;
-        assert!((i - exact).abs() < 1e-7 * exact, "t = {t}: {i} vs {exact}");
+        worst_i = worst_i.max((i - exact).abs() / exact);
+        assert!((i - exact).abs() < 1e-9 * exact, "t = {t}: {i} vs {exact}");
         // The charge is the integral of the current.
         let q_exact = c * u * (1.0 - (-t / tau).exp());
-        assert!((sim.outputs().q - q_exact).abs() < 1e-9 * c * u, "t = {t}");
+        worst_q = worst_q.max((sim.outputs().q - q_exact).abs() / (c * u));
+        assert!((sim.outputs().q - q_exact).abs() < 1e-11 * c * u, "t = {t}");
     }
+    println!("RC limit: current error {worst_i:.1e} (relative), charge {worst_q:.1e} of C·U");
 }
 
 /// Current right after each jump of a ±1.1 V, 0.1 Hz square wave that starts at `first`,
