@@ -59,15 +59,19 @@ fn electrical_and_mechanical_balances_hold_on_a_square_wave() {
             el_scale > 1e-4 && mech_scale > 1e-9,
             "{el_scale} {mech_scale}"
         );
+        let (mut worst_el, mut worst_mech) = (0.0f64, 0.0f64);
         for (k, o) in rows.iter().enumerate() {
             let el = o.w_in - o.w_joule - o.e_el;
-            assert!(el.abs() < 1e-7 * el_scale, "step {k}: electrical {el:e}");
             let mech = o.w_act + o.w_ext - (o.e_kin + (o.e_pot - e_pot0) + o.w_damp - o.w_mod);
+            worst_el = worst_el.max(el.abs() / el_scale);
+            worst_mech = worst_mech.max(mech.abs() / mech_scale);
+            assert!(el.abs() < 1e-12 * el_scale, "step {k}: electrical {el:e}");
             assert!(
-                mech.abs() < 1e-7 * mech_scale,
+                mech.abs() < 1e-9 * mech_scale,
                 "step {k}: mechanical {mech:e} of {mech_scale:e}"
             );
         }
+        println!("balances: electrical {worst_el:.1e}, mechanical {worst_mech:.1e} of scale");
     }
 }
 
@@ -75,7 +79,7 @@ fn electrical_and_mechanical_balances_hold_on_a_square_wave() {
 fn tip_force_work_enters_the_mechanical_balance() {
     let mut sim = Simulation::new(Params::default(), 1e-10, 0.0).unwrap();
     let e_pot0 = sim.outputs().e_pot;
-    let mut scale = 0.0f64;
+    let (mut scale, mut worst) = (0.0f64, 0.0f64);
     for k in 0..400 {
         let t = k as f64 * 0.01;
         sim.set_input(InputVar::U, square(t));
@@ -85,8 +89,10 @@ fn tip_force_work_enters_the_mechanical_balance() {
         let o = sim.outputs();
         scale = scale.max(o.w_ext.abs()).max(o.w_act.abs()).max(o.w_damp);
         let mech = o.w_act + o.w_ext - (o.e_kin + (o.e_pot - e_pot0) + o.w_damp - o.w_mod);
-        assert!(mech.abs() < 1e-7 * scale, "t = {t}: {mech:e} of {scale:e}");
+        worst = worst.max(mech.abs() / scale);
+        assert!(mech.abs() < 1e-9 * scale, "t = {t}: {mech:e} of {scale:e}");
     }
+    println!("balance with tip force: {worst:.1e} of scale");
     assert!(
         sim.outputs().w_ext.abs() > 1e-3 * scale,
         "the force did work"
