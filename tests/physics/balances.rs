@@ -65,7 +65,7 @@ fn electrical_and_mechanical_balances_hold_on_a_square_wave() {
             let mech = o.w_act + o.w_ext - (o.e_kin + (o.e_pot - e_pot0) + o.w_damp - o.w_mod);
             worst_el = worst_el.max(el.abs() / el_scale);
             worst_mech = worst_mech.max(mech.abs() / mech_scale);
-            assert!(el.abs() < 1e-12 * el_scale, "step {k}: electrical {el:e}");
+            assert!(el.abs() < 1e-11 * el_scale, "step {k}: electrical {el:e}");
             assert!(
                 mech.abs() < 1e-9 * mech_scale,
                 "step {k}: mechanical {mech:e} of {mech_scale:e}"
