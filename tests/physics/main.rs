@@ -3,6 +3,7 @@
 //! binary).
 
 mod balances;
+mod dormand_prince;
 mod electrical;
 mod independent;
 mod mechanics;
