@@ -5,8 +5,7 @@
 //! Jacobians of the bar centres (d'Alembert / Kane form instead of the model's Lagrangian
 //! in absolute angles), ω₁ from a Cholesky-reduced symmetric eigenproblem, and an explicit
 //! Dormand–Prince 5(4) integrator (`dormand_prince.rs`) at tight tolerance. Slow, and meant
-//! to be: it is what the
-//! tests compare the FMU's trajectories with.
+//! to be: it is what the tests compare the FMU's trajectories with.
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
