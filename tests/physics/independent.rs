@@ -117,6 +117,15 @@ pub fn cell_voltage(p: &Params, q: f64) -> f64 {
     u
 }
 
+/// dE_P/du, zero where the law is held.
+fn young_modulus_slope(p: &Params, u: f64) -> f64 {
+    if u > p.u_fit_min && u < p.u_fit_max {
+        power_sum_slope(&p.c_e_p, u)
+    } else {
+        0.0
+    }
+}
+
 /// EI(u) of the composite trilayer (§5).
 pub fn bending_stiffness(p: &Params, u: f64) -> f64 {
     let e_p = laws(p, u).e_p;
@@ -310,6 +319,7 @@ pub struct Sample {
     pub w_act: f64,
     pub w_damp: f64,
     pub w_ext: f64,
+    pub w_mod: f64,
     pub e_kin: f64,
     pub e_pot: f64,
     pub v: [f64; 11],
@@ -318,7 +328,7 @@ pub struct Sample {
 }
 
 /// The model as y' = f(t, y): y = (Q, θ, θ̇ unless massless, W_in, W_joule, E_el, W_act,
-/// W_damp, W_ext), inputs held.
+/// W_damp, W_ext, W_mod), inputs held.
 pub struct Model {
     pub p: Params,
     beta: f64,
@@ -335,7 +345,7 @@ struct Eval {
 }
 
 /// Number of energy quadratures at the end of the state.
-const QUADRATURES: usize = 6;
+const QUADRATURES: usize = 7;
 
 impl Model {
     pub fn new(p: Params) -> Model {
@@ -439,6 +449,17 @@ impl Model {
         dy[w + 3] = (0..n).map(|i| moment[i] * omega[i]).sum();
         dy[w + 4] = (0..n).map(|i| self.beta * k[i] * omega[i] * omega[i]).sum();
         dy[w + 5] = self.f_tip[0] * tip_velocity[0] + self.f_tip[1] * tip_velocity[1];
+        // W_mod: ½ Σ k̇_i (θ_i − θ⁰)², k̇_i = (dk/dE_P)(dE_P/du)(du/dQ) i_i.
+        let dk_de =
+            (2.0 * p.b / 3.0) * (p.h_s / 2.0).powi(3) * ((1.0 + 2.0 * p.h_p / p.h_s).powi(3) - 1.0)
+                / seg;
+        dy[w + 6] = (0..n)
+            .map(|i| {
+                let k_dot =
+                    dk_de * young_modulus_slope(p, u[i]) * cell[i] / cell_charge_slope(p, u[i]);
+                0.5 * k_dot * (theta[i] - theta0).powi(2)
+            })
+            .sum();
         Eval {
             i: terminal,
             v: v.as_slice().to_vec(),
@@ -509,6 +530,7 @@ impl Model {
             w_act: y[w + 3],
             w_damp: y[w + 4],
             w_ext: y[w + 5],
+            w_mod: y[w + 6],
             e_kin,
             e_pot,
             v,
@@ -526,7 +548,8 @@ impl Model {
         if !self.p.massless {
             s.extend(vec![100.0; n]);
         }
-        s.extend([1e-4, 1e-4, 1e-4, 1e-9, 1e-9, 1e-9]);
+        // W_mod is some 1e-12 J: its own, smaller scale.
+        s.extend([1e-4, 1e-4, 1e-4, 1e-9, 1e-9, 1e-9, 1e-14]);
         s
     }
 

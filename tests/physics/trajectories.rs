@@ -37,6 +37,7 @@ fn names() -> Vec<String> {
         "W_act",
         "W_damp",
         "W_ext",
+        "W_mod",
         "E_kin",
         "E_pot",
     ]
@@ -61,6 +62,7 @@ fn ours(o: &Outputs) -> Vec<f64> {
         o.w_act,
         o.w_damp,
         o.w_ext,
+        o.w_mod,
         o.e_kin,
         o.e_pot,
     ];
@@ -81,6 +83,7 @@ fn theirs(s: &Sample) -> Vec<f64> {
         s.w_act,
         s.w_damp,
         s.w_ext,
+        s.w_mod,
         s.e_kin,
         s.e_pot,
     ];
