@@ -6,6 +6,7 @@ first, the scratch worktree is a checkout of HEAD.
 
     python3 tests/physics/mutants.py              # every mutant (about a minute each)
     python3 tests/physics/mutants.py mass alpha   # the mutants whose name contains a word
+    python3 tests/physics/mutants.py -v ...       # also every failing test's message
 
 docs/testing.md summarizes its last run.
 """
@@ -87,7 +88,7 @@ def run(cmd, cwd, **kw):
     return subprocess.run(cmd, cwd=cwd, capture_output=True, text=True, **kw)
 
 
-def main(words):
+def main(words, verbose):
     root = run(["git", "rev-parse", "--show-toplevel"], ".").stdout.strip()
     env = dict(os.environ, CARGO_TARGET_DIR=os.path.join(root, "target", "mutants"))
     scratch = tempfile.mkdtemp(prefix="mutants_")
@@ -122,6 +123,9 @@ def main(words):
             first = re.search(r"panicked at [^\n]*\n([^\n]*)", out)
             tests = ", ".join(t.split("::")[-1] for t in failed) or "NONE"
             print(f"| {name} | {len(failed)}: {tests} | {first.group(1) if first else ''} |", flush=True)
+            if verbose:
+                for where, message in re.findall(r"panicked at ([^\n]*):\n([^\n]*)", out):
+                    print(f"|   | {where} | {message} |")
             if not failed:
                 survivors.append(name)
     finally:
@@ -131,4 +135,5 @@ def main(words):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1:])
+    args = sys.argv[1:]
+    main([a for a in args if a != "-v"], "-v" in args)
