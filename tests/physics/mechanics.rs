@@ -265,12 +265,18 @@ fn two_micronewton_tip_force_bends_n3_as_model_md_section_9_says() {
         ..Params::default()
     };
     let f = -2e-6;
-    let mut peak = (0.0, 0.0f64);
-    let sim = run(p.clone(), 0.0, f, 1e-10, 1e-3, 10.0, |t, o| {
-        if o.theta_tip < peak.1 {
-            peak = (t, o.theta_tip);
-        }
+    let dt = 1e-3;
+    let mut series = vec![0.0];
+    let sim = run(p.clone(), 0.0, f, 1e-10, dt, 10.0, |_, o| {
+        series.push(o.theta_tip)
     });
+    // The first minimum, between samples by a parabola through the three around it.
+    let k = (1..series.len() - 1)
+        .find(|&k| series[k] <= series[k - 1] && series[k] < series[k + 1])
+        .expect("an overshoot");
+    let (a, b, c) = (series[k - 1], series[k], series[k + 1]);
+    let d = 0.5 * (a - c) / (a - 2.0 * b + c);
+    let peak = ((k as f64 + d) * dt, b - 0.25 * (a - c) * d);
     let o = sim.outputs();
     assert_eq!(o.q, 0.0, "no charge: the bend is purely mechanical");
     // The static bend, from the parameters: k θ_i = ((r_tip − p_i) × F)_z at every joint.
@@ -278,7 +284,7 @@ fn two_micronewton_tip_force_bends_n3_as_model_md_section_9_says() {
     let tip_angle: f64 = theta.iter().sum();
     let tip = independent::tip(&p, &theta);
     println!(
-        "peak θ_tip {:.4} at {:.3} s; static {:.6} (from the parameters {tip_angle:.6})",
+        "peak θ_tip {:.4} at {:.4} s; static {:.6} (from the parameters {tip_angle:.6})",
         peak.1, peak.0, o.theta_tip
     );
     let rel = (o.theta_tip - tip_angle).abs() / tip_angle.abs();
