@@ -4,12 +4,14 @@
 //! matrices solved by LU (nalgebra), the mass matrix and the velocity terms from the
 //! Jacobians of the bar centres (d'Alembert / Kane form instead of the model's Lagrangian
 //! in absolute angles), ω₁ from a Cholesky-reduced symmetric eigenproblem, and an explicit
-//! Dormand–Prince 5(4) integrator at tight tolerance. Slow, and meant to be: it is what the
-//! tests compare the FMU's trajectories with.
+//! Dormand–Prince 5(4) integrator (`dormand_prince.rs`) at tight tolerance. Slow, and meant
+//! to be: it is what the tests compare the FMU's trajectories with.
 
 use nalgebra::{DMatrix, DVector, SymmetricEigen};
 
 use trilayer_fmu::model::Params;
+
+use crate::dormand_prince::dormand_prince;
 
 /// Σ c_k a^k with explicit powers.
 fn power_sum(c: &[f64], a: f64) -> f64 {
@@ -113,6 +115,15 @@ pub fn cell_voltage(p: &Params, q: f64) -> f64 {
         u = next;
     }
     u
+}
+
+/// dE_P/du, zero where the law is held.
+fn young_modulus_slope(p: &Params, u: f64) -> f64 {
+    if u > p.u_fit_min && u < p.u_fit_max {
+        power_sum_slope(&p.c_e_p, u)
+    } else {
+        0.0
+    }
 }
 
 /// EI(u) of the composite trilayer (§5).
@@ -308,6 +319,7 @@ pub struct Sample {
     pub w_act: f64,
     pub w_damp: f64,
     pub w_ext: f64,
+    pub w_mod: f64,
     pub e_kin: f64,
     pub e_pot: f64,
     pub v: [f64; 11],
@@ -316,7 +328,7 @@ pub struct Sample {
 }
 
 /// The model as y' = f(t, y): y = (Q, θ, θ̇ unless massless, W_in, W_joule, E_el, W_act,
-/// W_damp, W_ext), inputs held.
+/// W_damp, W_ext, W_mod), inputs held.
 pub struct Model {
     pub p: Params,
     beta: f64,
@@ -333,7 +345,7 @@ struct Eval {
 }
 
 /// Number of energy quadratures at the end of the state.
-const QUADRATURES: usize = 6;
+const QUADRATURES: usize = 7;
 
 impl Model {
     pub fn new(p: Params) -> Model {
@@ -437,6 +449,17 @@ impl Model {
         dy[w + 3] = (0..n).map(|i| moment[i] * omega[i]).sum();
         dy[w + 4] = (0..n).map(|i| self.beta * k[i] * omega[i] * omega[i]).sum();
         dy[w + 5] = self.f_tip[0] * tip_velocity[0] + self.f_tip[1] * tip_velocity[1];
+        // W_mod: ½ Σ k̇_i (θ_i − θ⁰)², k̇_i = (dk/dE_P)(dE_P/du)(du/dQ) i_i.
+        let dk_de =
+            (2.0 * p.b / 3.0) * (p.h_s / 2.0).powi(3) * ((1.0 + 2.0 * p.h_p / p.h_s).powi(3) - 1.0)
+                / seg;
+        dy[w + 6] = (0..n)
+            .map(|i| {
+                let k_dot =
+                    dk_de * young_modulus_slope(p, u[i]) * cell[i] / cell_charge_slope(p, u[i]);
+                0.5 * k_dot * (theta[i] - theta0).powi(2)
+            })
+            .sum();
         Eval {
             i: terminal,
             v: v.as_slice().to_vec(),
@@ -507,6 +530,7 @@ impl Model {
             w_act: y[w + 3],
             w_damp: y[w + 4],
             w_ext: y[w + 5],
+            w_mod: y[w + 6],
             e_kin,
             e_pot,
             v,
@@ -524,89 +548,14 @@ impl Model {
         if !self.p.massless {
             s.extend(vec![100.0; n]);
         }
-        s.extend([1e-4, 1e-4, 1e-4, 1e-9, 1e-9, 1e-9]);
+        // W_mod is some 1e-12 J: its own, smaller scale.
+        s.extend([1e-4, 1e-4, 1e-4, 1e-9, 1e-9, 1e-9, 1e-14]);
         s
     }
 
     /// Integrates `y` from `t0` to `t1` (inputs held) by Dormand–Prince 5(4), error per
-    /// component against `tol` × scale + `tol` × |y|.
+    /// component against `tol` × (scale + |y|).
     pub fn advance(&self, y: &mut [f64], t0: f64, t1: f64, tol: f64) {
-        // Autonomous between input changes: the nodes c_s are not needed.
-        const A: [[f64; 6]; 7] = [
-            [0.0; 6],
-            [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
-            [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
-            [
-                19372.0 / 6561.0,
-                -25360.0 / 2187.0,
-                64448.0 / 6561.0,
-                -212.0 / 729.0,
-                0.0,
-                0.0,
-            ],
-            [
-                9017.0 / 3168.0,
-                -355.0 / 33.0,
-                46732.0 / 5247.0,
-                49.0 / 176.0,
-                -5103.0 / 18656.0,
-                0.0,
-            ],
-            [
-                35.0 / 384.0,
-                0.0,
-                500.0 / 1113.0,
-                125.0 / 192.0,
-                -2187.0 / 6784.0,
-                11.0 / 84.0,
-            ],
-        ];
-        const E: [f64; 7] = [
-            71.0 / 57600.0,
-            0.0,
-            -71.0 / 16695.0,
-            71.0 / 1920.0,
-            -17253.0 / 339200.0,
-            22.0 / 525.0,
-            -1.0 / 40.0,
-        ];
-        let dim = y.len();
-        let scale = self.scales();
-        let mut t = t0;
-        let mut h = (t1 - t0).min(1e-5);
-        let mut k = vec![vec![0.0; dim]; 7];
-        k[0] = self.eval(y).dy;
-        let mut stage = vec![0.0; dim];
-        while t < t1 {
-            let last = t + h >= t1;
-            if last {
-                h = t1 - t;
-            }
-            for s in 1..7 {
-                for c in 0..dim {
-                    stage[c] = y[c] + h * (0..s).map(|j| A[s][j] * k[j][c]).sum::<f64>();
-                }
-                k[s] = self.eval(&stage).dy;
-            }
-            // stage now holds the 5th-order solution (row 7 = weights, FSAL).
-            let mut err = 0.0f64;
-            for c in 0..dim {
-                let e = h * (0..7).map(|j| E[j] * k[j][c]).sum::<f64>();
-                let sc = tol * (scale[c] + y[c].abs().max(stage[c].abs()));
-                err = err.max((e / sc).abs());
-            }
-            if err <= 1.0 {
-                t = if last { t1 } else { t + h };
-                y.copy_from_slice(&stage);
-                k[0] = k[6].clone();
-            }
-            let factor = if err == 0.0 {
-                5.0
-            } else {
-                (0.9 * err.powf(-0.2)).clamp(0.2, 5.0)
-            };
-            h *= factor;
-        }
+        dormand_prince(|y| self.eval(y).dy, y, t0, t1, tol, &self.scales());
     }
 }
