@@ -59,6 +59,8 @@ pub enum Causality {
     Input,
     /// Computed by the FMU.
     Output,
+    /// Internal: the continuous states and their derivatives (Model Exchange).
+    Local,
 }
 
 impl Causality {
@@ -69,6 +71,7 @@ impl Causality {
             Causality::CalculatedParameter => "calculatedParameter",
             Causality::Input => "input",
             Causality::Output => "output",
+            Causality::Local => "local",
         }
     }
 }
@@ -152,6 +155,10 @@ pub enum Slot {
     Output(OutputId),
     /// Read with [`crate::model::Constants::get`].
     Calculated(ConstantId),
+    /// Element k of the state vector (layout in src/model/system.rs).
+    State(usize),
+    /// The derivative of state k.
+    Derivative(usize),
 }
 
 impl std::fmt::Debug for Slot {
@@ -163,6 +170,8 @@ impl std::fmt::Debug for Slot {
             Slot::Input(i) => return write!(f, "Input({i:?})"),
             Slot::Output(o) => return write!(f, "Output({o:?})"),
             Slot::Calculated(c) => return write!(f, "Calculated({c:?})"),
+            Slot::State(k) => return write!(f, "State({k})"),
+            Slot::Derivative(k) => return write!(f, "Derivative({k})"),
         };
         f.write_str(s)
     }
@@ -205,6 +214,10 @@ pub struct Variable {
     pub zero_at_start: bool,
     /// Where the value lives.
     pub slot: Slot,
+    /// The `nominal` of a continuous state (Model Exchange): the scale of its error weight.
+    pub nominal: Option<f64>,
+    /// For a state derivative, the value reference of its state (`derivative` attribute).
+    pub derivative_of: Option<u32>,
 }
 
 /// A unit: name, exponents of the SI base units (kg, m, s, A, K, mol, cd, rad), factor to
@@ -272,6 +285,9 @@ pub static UNITS: &[UnitDef] = &[
     u("Hz", [0, 0, -1, 0, 0, 0, 0, 0], &[]),
     u("s", [0, 0, 1, 0, 0, 0, 0, 0], &[("ms", 1e3)]),
     u("N.m2", [1, 3, -2, 0, 0, 0, 0, 0], &[]),
+    u("rad/s", [0, 0, -1, 0, 0, 0, 0, 1], &[]),
+    u("rad/s2", [0, 0, -2, 0, 0, 0, 0, 1], &[]),
+    u("W", [1, 2, -3, 0, 0, 0, 0, 0], &[]),
 ];
 
 /// The table, built once.
@@ -283,6 +299,26 @@ pub fn variables() -> &'static [Variable] {
 /// Look a variable up by name (tests, examples).
 pub fn by_name(name: &str) -> Option<&'static Variable> {
     variables().iter().find(|v| v.name == name)
+}
+
+/// The continuous states in state-vector order, as value references: the state vector of
+/// the default parameters (`n` elements with inertia: Q_cell[1..n], theta[1..n],
+/// omega[1..n], then the seven energies, which are also outputs). Model Exchange supports
+/// this vector only (src/simulation/model_exchange.rs).
+pub fn state_variables() -> &'static [u32] {
+    static STATES: LazyLock<Vec<u32>> = LazyLock::new(|| table::states_in_order().0);
+    &STATES
+}
+
+/// The state derivatives, in the order of [`state_variables`].
+pub fn derivative_variables() -> &'static [u32] {
+    static DERS: LazyLock<Vec<u32>> = LazyLock::new(|| table::states_in_order().1);
+    &DERS
+}
+
+/// The state index of a variable that is a continuous state.
+pub fn state_index(vr: u32) -> Option<usize> {
+    state_variables().iter().position(|&s| s == vr)
 }
 
 /// A stable hash of everything in the interface, for the GUID: any change to a name,

@@ -56,6 +56,22 @@ pub fn lookup<V: Version>(vr: u32, want: &str) -> Result<Target, Failure> {
     Ok(Target::Var(v))
 }
 
+/// Entry k of a state-sized vector, for the state variables of the table, which name the
+/// state vector of the default parameters only.
+fn state_entry(x: &[f64], k: usize, v: &Variable) -> Result<f64, Failure> {
+    let want = crate::variables::state_variables().len();
+    if x.len() != want {
+        return Err(Failure::error(format!(
+            "{} (value reference {}) names an element of the state vector of the \
+             modelDescription ({want} states); these parameters give {} states",
+            v.name,
+            v.vr,
+            x.len()
+        )));
+    }
+    Ok(x[k])
+}
+
 fn no_value(vr: u32) -> Failure {
     Failure::error(format!("internal: no value for value reference {vr}"))
 }
@@ -92,6 +108,11 @@ impl<V: Version> Instance<V> {
                 "calculated parameter {} (value reference {vr}) cannot be set",
                 v.name
             ))),
+            Causality::Local => Err(Failure::error(format!(
+                "local variable {} (value reference {vr}) cannot be set; states are set \
+                 with SetContinuousStates (Model Exchange)",
+                v.name
+            ))),
         }
     }
 
@@ -103,7 +124,10 @@ impl<V: Version> Instance<V> {
         let mut need_sim = false;
         for &vr in vrs {
             if let Target::Var(v) = lookup::<V>(vr, want)? {
-                need_sim |= matches!(v.slot, Slot::Output(_) | Slot::Calculated(_));
+                need_sim |= matches!(
+                    v.slot,
+                    Slot::Output(_) | Slot::Calculated(_) | Slot::State(_) | Slot::Derivative(_)
+                );
             }
         }
         if need_sim {
@@ -118,6 +142,8 @@ impl<V: Version> Instance<V> {
                     Slot::Input(which) => core.input(which),
                     Slot::Output(id) => core.outputs().get(id),
                     Slot::Calculated(id) => core.constants().get(id),
+                    Slot::State(k) => state_entry(core.state_vector(), k, v)?,
+                    Slot::Derivative(k) => state_entry(core.derivatives(), k, v)?,
                     _ => return Err(no_value(vr)),
                 },
             };

@@ -33,10 +33,12 @@
 
 mod bytes;
 mod error;
+mod model_exchange;
 mod numerics;
 mod state_codec;
 
 pub use error::SimError;
+pub use model_exchange::{Known, Unknown};
 pub use numerics::{step_budget, BUDGET_BASE, BUDGET_PER_SECOND, DEFAULT_MAX_STEPS};
 pub(crate) use state_codec::StateFormat;
 pub use state_codec::{FORMAT_VERSION, RUST_API_MAGIC};

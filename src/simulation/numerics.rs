@@ -19,7 +19,9 @@
 
 use std::cell::{OnceCell, RefCell};
 
-use crate::model::{scale, Actuator, ClampEvents, Constants, Input, InputVar, Outputs, Params};
+use crate::model::{
+    scale, Actuator, ClampEvents, Constants, Input, InputVar, Linearization, Outputs, Params,
+};
 use crate::solver::{OdeSystem, Rodas4, SolverError};
 
 use super::SimError;
@@ -69,6 +71,10 @@ pub(super) struct Numerics {
     held: [f64; 3],
     /// The outputs at (time, state, held inputs), once computed; emptied by every change.
     outputs: OnceCell<Outputs>,
+    /// The state derivatives and the linearization there, the same way (Model Exchange,
+    /// directional derivatives).
+    derivatives: OnceCell<Vec<f64>>,
+    linearization: OnceCell<Linearization>,
     /// Laws already warned about in this run (bits of `event_bits`).
     pub(super) warned: u64,
     /// Laws clamped since the last `take_warnings`.
@@ -101,6 +107,8 @@ impl Numerics {
             },
             held: [0.0; 3],
             outputs: OnceCell::new(),
+            derivatives: OnceCell::new(),
+            linearization: OnceCell::new(),
             warned: 0,
             pending: 0,
             inputs_warned: 0,
@@ -132,14 +140,56 @@ impl Numerics {
     pub(super) fn outputs(&self) -> &Outputs {
         self.outputs.get_or_init(|| {
             let mut out = Outputs::default();
-            // Only `outputs` borrows at run time, and never re-entrantly.
-            if let Ok(mut act) = self.actuator.try_borrow_mut() {
-                let t = self.solver.t();
-                act.set_input(held(t, &self.held));
-                act.outputs(t, self.solver.y(), &mut out);
-            }
+            self.with_held_model(|act, t, y| act.outputs(t, y, &mut out));
             out
         })
+    }
+
+    /// Empty the caches of everything computed at (time, state, held inputs).
+    fn invalidate(&mut self) {
+        self.outputs.take();
+        self.derivatives.take();
+        self.linearization.take();
+    }
+
+    /// The model at (time, state, held inputs): what the caches are computed with.
+    fn with_held_model<T>(&self, f: impl FnOnce(&mut Actuator, f64, &[f64]) -> T) -> Option<T> {
+        // Only these getters borrow at run time, and never re-entrantly.
+        let mut act = self.actuator.try_borrow_mut().ok()?;
+        let t = self.solver.t();
+        act.set_input(held(t, &self.held));
+        Some(f(&mut act, t, self.solver.y()))
+    }
+
+    /// The state derivatives ẏ = f(t, y) at `time()` for the held inputs (once per change).
+    pub(super) fn derivatives(&self) -> &[f64] {
+        self.derivatives.get_or_init(|| {
+            let mut f = vec![0.0; self.solver.dim()];
+            self.with_held_model(|act, t, y| act.rhs(t, y, &mut f));
+            f
+        })
+    }
+
+    /// The exact linearization at `time()` for the held inputs (once per change).
+    pub(super) fn linearization(&self) -> &Linearization {
+        self.linearization.get_or_init(|| {
+            let mut lin = Linearization::zeros(self.solver.dim());
+            self.with_held_model(|act, t, y| act.linearize(t, y, &mut lin));
+            lin
+        })
+    }
+
+    /// Model Exchange: the importer sets time and state; the integrator restarts there
+    /// (cold), and the inputs hold from `t` on.
+    pub(super) fn set_point(&mut self, t: f64, y: &[f64]) {
+        self.solver.reset(t, y);
+        self.assumed = held(t, &self.held);
+        self.invalidate();
+    }
+
+    /// The model (Model Exchange: nominals, parameters of the state layout).
+    pub(super) fn actuator(&mut self) -> &mut Actuator {
+        self.actuator.get_mut()
     }
 
     /// Hold `value` of `which` (the outputs are recomputed when next read).
@@ -150,13 +200,13 @@ impl Numerics {
         }
         self.held[k] = value;
         self.check_scale(which, value);
-        self.outputs.take();
+        self.invalidate();
     }
 
     /// The held inputs of a restored state, as they were (no new warnings).
     pub(super) fn held_restore(&mut self, inputs: [f64; 3]) {
         self.held = inputs;
-        self.outputs.take();
+        self.invalidate();
     }
 
     /// Name an input far outside the physical scale (src/model/scale.rs), once per
@@ -236,7 +286,7 @@ impl Numerics {
             }
         }
         self.held = *inputs;
-        self.outputs.take();
+        self.invalidate();
         result.map_err(|e| {
             let mut message = e.to_string();
             if budget < max_steps && matches!(e, SolverError::TooManySteps { .. }) {

@@ -8,7 +8,7 @@
 //! display unit of `""` means none.
 
 use super::{Causality, Initial, InputVar, Slot, Start, VarType, Variability, Variable};
-use crate::model::{ConstantId as C, OutputId as O, Params, STATIONS};
+use crate::model::{Actuator, ConstantId as C, OutputId as O, Params, STATIONS};
 
 /// A real parameter: the `Params` field (or array element) it reads and writes.
 macro_rules! real {
@@ -115,7 +115,25 @@ static ROWS: &[Row] = &[
     calculated(C::TauL, "tau_L", "s", "Charging time along the length (Table 1, eq. 4)"),
     calculated(C::Ei, "EI", "N.m2", "Bending stiffness at u = 0"),
     calculated(C::Beta, "beta", "s", "Stiffness-proportional damping factor 2 zeta/omega_1"),
+
+    // ---- continuous states (Model Exchange), n of each at the default n, then the seven
+    // energies (outputs above); their derivatives der(...) follow, built in `build`.
+    // block, name, unit, description
+    state(Block::Charge, "Q_cell", "C", "Charge of cell {k}"),
+    state(Block::Angle, "theta", "rad", "Angle of joint {k}"),
+    state(Block::Rate, "omega", "rad/s", "Angular rate of joint {k}"),
 ];
+
+/// The blocks of the state vector before the energies (src/model/system.rs).
+#[derive(Clone, Copy)]
+enum Block {
+    Charge = 0,
+    Angle = 1,
+    Rate = 2,
+}
+
+/// The energy outputs in state order after the three blocks.
+const ENERGY_OUTPUTS: [O; 7] = [O::WIn, O::WJoule, O::EEl, O::WAct, O::WExt, O::WDamp, O::WMod];
 
 const POS: Option<f64> = Some(0.0);
 
@@ -154,6 +172,8 @@ enum Kind {
     /// `name[k]`: the coefficients of a polynomial law, each with its unit.
     Law(&'static [(Slot, &'static str)]),
     Calculated(C),
+    /// `name[k]`, k = 1..n, the states of one block.
+    States(Block),
 }
 
 struct Row {
@@ -191,6 +211,10 @@ const fn law(coefficients: &'static [(Slot, Str)], name: Str, d: Str) -> Row {
     Row::new(Kind::Law(coefficients), name, "", "", d)
 }
 
+const fn state(block: Block, name: Str, unit: Str, d: Str) -> Row {
+    Row::new(Kind::States(block), name, unit, "", d)
+}
+
 const fn calculated(id: C, name: Str, unit: Str, d: Str) -> Row {
     Row::new(Kind::Calculated(id), name, unit, "", d)
 }
@@ -226,13 +250,14 @@ impl Row {
             Slot::RealParam { .. } => (Ty::Real, Ca::Parameter, Va::Fixed, Some(In::Exact)),
             Slot::IntParam { .. } => (Ty::Integer, Ca::Parameter, Va::Fixed, Some(In::Exact)),
             Slot::BoolParam { .. } => (Ty::Boolean, Ca::Parameter, Va::Fixed, Some(In::Exact)),
+            Slot::State(_) | Slot::Derivative(_) => (Ty::Real, Ca::Local, Va::Continuous, Some(In::Calculated)),
         };
         let start = match slot {
             Slot::Input(_) => Some(Start::Real(0.0)),
             Slot::RealParam { get, .. } => Some(Start::Real(get(defaults))),
             Slot::IntParam { get, .. } => Some(Start::Integer(get(defaults))),
             Slot::BoolParam { get, .. } => Some(Start::Boolean(get(defaults))),
-            Slot::Output(_) | Slot::Calculated(_) => None,
+            Slot::Output(_) | Slot::Calculated(_) | Slot::State(_) | Slot::Derivative(_) => None,
         };
         let deps = match self.kind {
             Kind::Output(_, d) | Kind::Stations(_, d) => d,
@@ -255,6 +280,8 @@ impl Row {
             depends_on_inputs: deps.feed_through,
             zero_at_start: deps.zero_at_start,
             slot,
+            nominal: None,
+            derivative_of: None,
         }
     }
 }
@@ -280,10 +307,100 @@ pub(super) fn build() -> Vec<Variable> {
                     .enumerate()
                     .map(|(k, &(slot, unit))| row.variable(Some(k), slot, unit, &defaults)),
             ),
+            Kind::States(block) => vars.extend((1..=defaults.n).map(|k| {
+                let slot = Slot::State(block as usize * defaults.n + k - 1);
+                let mut v = row.variable(Some(k), slot, row.unit, &defaults);
+                // Q = 0 and θ̇ = 0 at the start whatever the parameters; θ = κ₀L/n.
+                v.zero_at_start = !matches!(block, Block::Angle);
+                v
+            })),
         }
     }
     for (vr, v) in vars.iter_mut().enumerate() {
         v.vr = vr as u32;
     }
+    add_derivatives(&mut vars, &defaults);
     vars
+}
+
+/// The state index of a variable of the table, if it is a continuous state.
+fn state_slot(v: &Variable, n: usize) -> Option<usize> {
+    match v.slot {
+        Slot::State(k) => Some(k),
+        Slot::Output(id) => ENERGY_OUTPUTS
+            .iter()
+            .position(|&e| e == id)
+            .map(|e| 3 * n + e),
+        _ => None,
+    }
+}
+
+/// The nominals of the states and the variables der(x) of each, in state order, after the
+/// table (so the value references of every other variable stay where they were).
+fn add_derivatives(vars: &mut Vec<Variable>, defaults: &Params) {
+    let n = defaults.n;
+    // The nominals: the error weights of the FMU's own integrator at rtol = 1. The
+    // default parameters are valid (a test of the model checks that).
+    let nominals = Actuator::new(defaults.clone())
+        .map(|a| a.tolerances(1.0).atol)
+        .unwrap_or_default();
+    let mut states: Vec<(usize, usize)> = vars
+        .iter()
+        .enumerate()
+        .filter_map(|(i, v)| state_slot(v, n).map(|k| (k, i)))
+        .collect();
+    states.sort_unstable();
+    for &(k, i) in &states {
+        vars[i].nominal = nominals.get(k).copied();
+        let state = &vars[i];
+        let unit = match state.unit {
+            Some("C") => "A",
+            Some("rad") => "rad/s",
+            Some("rad/s") => "rad/s2",
+            _ => "W",
+        };
+        let der = Variable {
+            vr: vars.len() as u32,
+            name: format!("der({})", state.name),
+            ty: VarType::Real,
+            causality: Causality::Local,
+            variability: Variability::Continuous,
+            initial: Some(Initial::Calculated),
+            start: None,
+            unit: Some(unit),
+            display_unit: None,
+            min: None,
+            max: None,
+            description: format!("Time derivative of {}", state.name),
+            depends_on_inputs: &[],
+            zero_at_start: false,
+            slot: Slot::Derivative(k),
+            nominal: None,
+            derivative_of: Some(state.vr),
+        };
+        vars.push(der);
+    }
+}
+
+/// The value references of the states and of their derivatives, in state order.
+pub(super) fn states_in_order() -> (Vec<u32>, Vec<u32>) {
+    let n = Params::default().n;
+    let vars = super::variables();
+    let mut states: Vec<(usize, u32)> = vars
+        .iter()
+        .filter_map(|v| state_slot(v, n).map(|k| (k, v.vr)))
+        .collect();
+    states.sort_unstable();
+    let mut ders: Vec<(usize, u32)> = vars
+        .iter()
+        .filter_map(|v| match v.slot {
+            Slot::Derivative(k) => Some((k, v.vr)),
+            _ => None,
+        })
+        .collect();
+    ders.sort_unstable();
+    (
+        states.into_iter().map(|s| s.1).collect(),
+        ders.into_iter().map(|s| s.1).collect(),
+    )
 }

@@ -1,0 +1,183 @@
+//! Model Exchange on the same core: the importer's solver integrates the state vector
+//! (the layout of src/model/system.rs) and the FMU evaluates. Setting the time or the
+//! states puts the integrator at that point (cold); derivatives, outputs and the exact
+//! linearization (src/model/linearization.rs) are computed there for the held inputs,
+//! once per change. The FMU-state codec saves the same time and state as in
+//! Co-Simulation, so get/set/serialize work unchanged.
+//!
+//! The modelDescription lists one fixed state vector, that of the default parameters
+//! ([`crate::variables::state_variables`]): a parameter set with another state count
+//! (another `n`, or `massless`) is refused for Model Exchange by
+//! [`Simulation::check_model_exchange`].
+
+#![forbid(unsafe_code)]
+
+use crate::model::{output_row, InputVar, Linearization, OutputId};
+
+use super::{SimError, Simulation};
+
+/// An unknown of a directional derivative.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Unknown {
+    /// The derivative of state k.
+    Derivative(usize),
+    /// An output.
+    Output(OutputId),
+    /// State k itself (an initial unknown).
+    State(usize),
+}
+
+/// A known of a directional derivative.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Known {
+    /// State k.
+    State(usize),
+    /// An input.
+    Input(InputVar),
+}
+
+impl Simulation {
+    /// Model Exchange needs the state count the modelDescription lists: `Err` names the
+    /// parameters that change it.
+    pub fn check_model_exchange(&mut self) -> Result<(), SimError> {
+        let want = crate::variables::state_variables().len();
+        self.prepare()?;
+        let have = self.state_vector().len();
+        if have != want {
+            return Err(SimError::Argument(format!(
+                "Model Exchange supports the state vector of the modelDescription only \
+                 ({want} states: n = {}, massless = false); n = {}, massless = {} give {have} \
+                 states. Use Co-Simulation for other n",
+                crate::model::Params::default().n,
+                self.params.n,
+                self.params.massless
+            )));
+        }
+        Ok(())
+    }
+
+    /// Set the time of the state (Model Exchange); the state stays.
+    pub fn set_time(&mut self, t: f64) -> Result<(), SimError> {
+        if !t.is_finite() {
+            return Err(SimError::Argument(format!("time {t} is not finite")));
+        }
+        self.prepare()?;
+        let y = self.state_vector().to_vec();
+        self.set_point(t, &y)
+    }
+
+    /// Set the whole state vector (Model Exchange), at the current time.
+    pub fn set_state_vector(&mut self, x: &[f64]) -> Result<(), SimError> {
+        self.prepare()?;
+        let dim = self.state_vector().len();
+        if x.len() != dim {
+            return Err(SimError::Argument(format!(
+                "{} continuous states given, the model has {dim}",
+                x.len()
+            )));
+        }
+        if let Some(k) = x.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::Argument(format!(
+                "state {k} = {} is not finite",
+                x[k]
+            )));
+        }
+        self.set_point(self.time(), x)
+    }
+
+    fn set_point(&mut self, t: f64, y: &[f64]) -> Result<(), SimError> {
+        let Some(n) = self.numerics.as_mut() else {
+            return Err(SimError::Argument("internal: no numerics".into()));
+        };
+        n.set_point(t, y);
+        self.last_successful_time = t;
+        Ok(())
+    }
+
+    /// The state derivatives at `time()` for the held inputs; empty before the numerics
+    /// exist ([`Simulation::prepare`]).
+    pub fn derivatives(&self) -> &[f64] {
+        self.numerics.as_ref().map_or(&[], |n| n.derivatives())
+    }
+
+    /// The nominal of each state: the scale the FMU's own integrator weighs its error
+    /// with (`Actuator::tolerances` at rtol = 1), so that an importer's absolute tolerance
+    /// `rtol · nominal` controls the error as the Co-Simulation does.
+    pub fn nominals(&mut self) -> Result<Vec<f64>, SimError> {
+        self.prepare()?;
+        let Some(n) = self.numerics.as_mut() else {
+            return Err(SimError::Argument("internal: no numerics".into()));
+        };
+        Ok(n.actuator().tolerances(1.0).atol)
+    }
+
+    /// The exact linearization at `time()` for the held inputs (built on demand).
+    pub fn linearization(&mut self) -> Result<&Linearization, SimError> {
+        self.prepare()?;
+        match self.numerics.as_ref() {
+            Some(n) => Ok(n.linearization()),
+            None => Err(SimError::Argument("internal: no numerics".into())),
+        }
+    }
+
+    /// `out[i] = Σ_j ∂unknowns[i]/∂knowns[j] · seed[j]` at `time()` (the directional
+    /// derivative of FMI's GetDirectionalDerivative), from the exact linearization.
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[Unknown],
+        knowns: &[Known],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SimError> {
+        if knowns.len() != seed.len() || unknowns.len() != out.len() {
+            return Err(SimError::Argument(format!(
+                "internal: {} knowns with {} seeds, {} unknowns with {} results",
+                knowns.len(),
+                seed.len(),
+                unknowns.len(),
+                out.len()
+            )));
+        }
+        if let Some(k) = seed.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::Argument(format!(
+                "seed {k} = {} is not finite",
+                seed[k]
+            )));
+        }
+        let lin = self.linearization()?;
+        let dim = lin.a.nrows();
+        let bad = |k: usize| k >= dim;
+        if let Some(k) = unknowns.iter().find_map(|u| match u {
+            Unknown::Derivative(k) | Unknown::State(k) if bad(*k) => Some(*k),
+            _ => None,
+        }) {
+            return Err(SimError::Argument(format!("no state {k} (dim {dim})")));
+        }
+        if let Some(k) = knowns.iter().find_map(|u| match u {
+            Known::State(k) if bad(*k) => Some(*k),
+            _ => None,
+        }) {
+            return Err(SimError::Argument(format!("no state {k} (dim {dim})")));
+        }
+        for (o, u) in out.iter_mut().zip(unknowns) {
+            *o = knowns
+                .iter()
+                .zip(seed)
+                .map(|(k, s)| s * partial(lin, *u, *k))
+                .sum();
+        }
+        Ok(())
+    }
+}
+
+/// One entry ∂unknown/∂known of the linearization.
+fn partial(lin: &Linearization, u: Unknown, k: Known) -> f64 {
+    match (u, k) {
+        (Unknown::Derivative(r), Known::State(c)) => lin.a[(r, c)],
+        (Unknown::Derivative(r), Known::Input(w)) => lin.b[(r, w.index())],
+        (Unknown::Output(o), Known::State(c)) => lin.c[(output_row(o), c)],
+        (Unknown::Output(o), Known::Input(w)) => lin.d[(output_row(o), w.index())],
+        (Unknown::State(r), Known::State(c)) => f64::from(u8::from(r == c)),
+        (Unknown::State(_), Known::Input(_)) => 0.0,
+    }
+}
