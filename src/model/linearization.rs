@@ -277,7 +277,7 @@ impl Actuator {
 
 #[cfg(test)]
 mod tests {
-    //! The exact linearization against central finite differences of the right-hand side
+    //! The exact linearization against central finite differences (Richardson-extrapolated) of the right-hand side
     //! and the outputs along the default experiment's trajectory (and under a tip force).
 
     use super::*;
@@ -297,8 +297,10 @@ mod tests {
         f
     }
 
-    /// Largest relative error of the analytic columns against central differences, over
-    /// the entries that are not tiny (|J_ij s_j| above 1e-7 of the row's largest).
+    /// Compares the analytic columns with central differences. Every entry must agree
+    /// within 1e-7 of its row's largest (|J_ij s_j|, s the column's scale); the entries
+    /// above 1e-4 of the row's largest (below, the differences' rounding dominates) must
+    /// agree relatively; returns the largest relative error among those.
     fn compare(
         name: &str,
         exact: &DMatrix<f64>,
@@ -308,11 +310,14 @@ mod tests {
         let (rows, cols) = exact.shape();
         let mut fd = DMatrix::zeros(rows, cols);
         for j in 0..cols {
-            let h = 1e-5 * col_scale[j];
-            let plus = eval(j, h);
-            let minus = eval(j, -h);
+            // Central differences at h and h/2, Richardson-extrapolated (error O(h⁴)).
+            let h = 1e-4 * col_scale[j];
+            let (p1, m1) = (eval(j, h), eval(j, -h));
+            let (p2, m2) = (eval(j, h / 2.0), eval(j, -h / 2.0));
             for i in 0..rows {
-                fd[(i, j)] = (plus[i] - minus[i]) / (2.0 * h);
+                let d1 = (p1[i] - m1[i]) / (2.0 * h);
+                let d2 = (p2[i] - m2[i]) / h;
+                fd[(i, j)] = (4.0 * d2 - d1) / 3.0;
             }
         }
         let mut worst: f64 = 0.0;
@@ -323,18 +328,13 @@ mod tests {
             for j in 0..cols {
                 let e = exact[(i, j)] * col_scale[j];
                 let d = fd[(i, j)] * col_scale[j];
-                if e.abs() <= 1e-7 * row_max || row_max == 0.0 {
-                    assert!(
-                        d.abs() <= 1e-6 * row_max.max(f64::MIN_POSITIVE) || row_max == 0.0 && d == 0.0,
-                        "{name}[{i},{j}]: exact {e:e}, difference {d:e} (row max {row_max:e})"
-                    );
-                    continue;
+                assert!(
+                    (e - d).abs() <= 1e-7 * row_max,
+                    "{name}[{i},{j}]: exact {e:e}, difference {d:e} (row max {row_max:e})"
+                );
+                if e.abs() > 1e-4 * row_max {
+                    worst = worst.max(((e - d) / e).abs());
                 }
-                let r = ((e - d) / e).abs();
-                if r > 1e-6 {
-                    eprintln!("{name}[{i},{j}] exact {e:e} fd {d:e} rel {r:e} rowmax {row_max:e}");
-                }
-                worst = worst.max(r);
             }
         }
         worst
