@@ -64,7 +64,7 @@ pub const CAPABILITIES: Capabilities = Capabilities {
     can_get_and_set_fmu_state: true,
     can_serialize_fmu_state: true,
     can_not_use_memory_management_functions: true,
-    provides_directional_derivative: false,
+    provides_directional_derivative: true,
 };
 
 /// `<DefaultExperiment>` plus the drive that makes it an experiment (the tip force is 0).
@@ -186,8 +186,8 @@ impl LogCategory {
     }
 }
 
-/// The C functions every FMI 2.0 Co-Simulation FMU exports (common functions, then
-/// Co-Simulation), in the order of `fmi2FunctionTypes.h`; this library exports every one,
+/// The C functions an FMI 2.0 FMU of both interfaces exports (common functions, then
+/// Co-Simulation, then Model Exchange), in the order of `fmi2FunctionTypes.h`; this library exports every one,
 /// and the FMI 2.0 layer's call-order table has a row for each but fmi2FreeInstance. Their
 /// number is this list's length, written nowhere else.
 pub const FMI2_CS_FUNCTION_NAMES: &[&str] = &[
@@ -225,6 +225,17 @@ pub const FMI2_CS_FUNCTION_NAMES: &[&str] = &[
     "fmi2GetIntegerStatus",
     "fmi2GetBooleanStatus",
     "fmi2GetStringStatus",
+    // Model Exchange, in the header's order.
+    "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates",
+    "fmi2EnterContinuousTimeMode",
+    "fmi2CompletedIntegratorStep",
+    "fmi2SetTime",
+    "fmi2SetContinuousStates",
+    "fmi2GetDerivatives",
+    "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates",
+    "fmi2GetNominalsOfContinuousStates",
 ];
 
 /// The C functions of `fmi3Functions.h`, in the header's order; this library exports every

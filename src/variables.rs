@@ -321,6 +321,40 @@ pub fn state_index(vr: u32) -> Option<usize> {
     state_variables().iter().position(|&s| s == vr)
 }
 
+/// The exact dependencies of an output or a state derivative on the knowns of Model
+/// Exchange (continuous states and inputs), as sorted value references: the structural
+/// sparsity of the model's Jacobian at the default parameters
+/// (`crate::model::Actuator::pattern`). `None` for other variables.
+pub fn dependencies(vr: u32) -> Option<&'static [u32]> {
+    static DEPS: LazyLock<Vec<Option<Vec<u32>>>> = LazyLock::new(|| {
+        let vars = variables();
+        let Ok(mut model) = crate::model::Actuator::new(Params::default()) else {
+            return vec![None; vars.len()];
+        };
+        let pattern = model.pattern();
+        let states = state_variables();
+        let input_vr = |k: usize| {
+            vars.iter()
+                .find(|v| matches!(v.slot, Slot::Input(w) if w.index() == k))
+                .map(|v| v.vr)
+        };
+        let to_vrs = |(s, i): &(Vec<usize>, Vec<usize>)| {
+            let mut d: Vec<u32> = s.iter().filter_map(|&k| states.get(k).copied()).collect();
+            d.extend(i.iter().filter_map(|&k| input_vr(k)));
+            d.sort_unstable();
+            d
+        };
+        vars.iter()
+            .map(|v| match v.slot {
+                Slot::Output(id) => pattern.outputs.get(crate::model::output_row(id)).map(to_vrs),
+                Slot::Derivative(k) => pattern.derivatives.get(k).map(to_vrs),
+                _ => None,
+            })
+            .collect()
+    });
+    DEPS.get(vr as usize).and_then(|d| d.as_deref())
+}
+
 /// A stable hash of everything in the interface, for the GUID: any change to a name,
 /// type, causality, unit or start value gives a new GUID (FNV-1a, 128 bit: stable across
 /// Rust versions and platforms).

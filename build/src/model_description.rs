@@ -1,6 +1,6 @@
 //! modelDescription.xml, generated from the variable table `trilayer_fmu::variables`.
 //!
-//! Element order follows fmi2ModelDescription.xsd (docs/importers.md, item 8): CoSimulation,
+//! Element order follows fmi2ModelDescription.xsd (docs/importers.md, item 8): ModelExchange, CoSimulation,
 //! UnitDefinitions, LogCategories, DefaultExperiment, ModelVariables, ModelStructure.
 //! The text is a pure function of the table and `trilayer_fmu::interface`, so the committed
 //! file can be drift-checked byte for byte (`cargo fmu codegen --check`).
@@ -64,6 +64,12 @@ fn type_element(v: &Variable) -> (&'static str, Attrs) {
     if let Some(max) = v.max {
         a.push(("max", number_for(v.ty, max)));
     }
+    if let Some(state) = v.derivative_of {
+        a.push(("derivative", (state + 1).to_string()));
+    }
+    if let Some(nominal) = v.nominal {
+        a.push(("nominal", fmt_real(nominal)));
+    }
     if let Some(start) = v.start {
         let s = match start {
             Start::Real(x) => fmt_real(x),
@@ -104,25 +110,59 @@ fn write_variables(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Resul
     Ok(())
 }
 
-/// `dependencies` / `dependenciesKind` of an output at communication points: the inputs
-/// it depends on directly (feed-through), from the table's `depends_on_inputs`.
-fn output_dependencies(v: &Variable, vars: &[Variable]) -> Attrs {
-    let mut idx: Vec<usize> = v
-        .depends_on_inputs
+/// `index`, `dependencies` / `dependenciesKind` of an output or a state derivative: its
+/// exact dependencies on the continuous states and the inputs (the structural sparsity of
+/// the model's Jacobian, `variables::dependencies`), all of kind `dependent`.
+pub fn unknown_with_dependencies(v: &Variable) -> Attrs {
+    let idx: Vec<String> = variables::dependencies(v.vr)
+        .unwrap_or(&[])
         .iter()
-        .filter_map(|inp| {
-            vars.iter()
-                .find(|x| matches!(x.slot, variables::Slot::Input(i) if i == *inp))
-                .map(index_of)
-        })
+        .map(|vr| (vr + 1).to_string())
         .collect();
-    idx.sort_unstable();
-    let deps: Vec<String> = idx.iter().map(usize::to_string).collect();
     let kinds: Vec<&str> = idx.iter().map(|_| "dependent").collect();
     vec![
         ("index", index_of(v).to_string()),
-        ("dependencies", deps.join(" ")),
+        ("dependencies", idx.join(" ")),
         ("dependenciesKind", kinds.join(" ")),
+    ]
+}
+
+/// The variables that are InitialUnknowns (FMI 2.0 §2.2.8, Model Exchange and
+/// Co-Simulation in one file): the outputs with initial approx/calculated, the calculated
+/// parameters, the continuous states and the state derivatives, each once, by index.
+pub fn initial_unknowns(vars: &[Variable]) -> Vec<&Variable> {
+    vars.iter()
+        .filter(|v| {
+            (matches!(v.causality, Causality::Output | Causality::Local)
+                && v.initial != Some(Initial::Exact))
+                || v.causality == Causality::CalculatedParameter
+        })
+        .collect()
+}
+
+/// `<ModelExchange>`: the same capabilities as `<CoSimulation>` where both have them;
+/// no event indicators and nothing to do at completed integrator steps.
+pub fn model_exchange_attrs() -> Attrs {
+    let c = CAPABILITIES;
+    vec![
+        ("modelIdentifier", MODEL_IDENTIFIER.into()),
+        ("completedIntegratorStepNotNeeded", "true".into()),
+        (
+            "canGetAndSetFMUstate",
+            c.can_get_and_set_fmu_state.to_string(),
+        ),
+        (
+            "canSerializeFMUstate",
+            c.can_serialize_fmu_state.to_string(),
+        ),
+        (
+            "canNotUseMemoryManagementFunctions",
+            c.can_not_use_memory_management_functions.to_string(),
+        ),
+        (
+            "providesDirectionalDerivative",
+            c.provides_directional_derivative.to_string(),
+        ),
     ]
 }
 
@@ -131,39 +171,38 @@ fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io:
         .iter()
         .filter(|v| v.causality == Causality::Output)
         .collect();
-    // FMI 2.0 §2.2.8: InitialUnknowns are the outputs with initial approx/calculated and the
-    // calculated parameters (no states in Co-Simulation), each once, sorted by index.
-    let initial: Vec<&Variable> = vars
+    let derivatives: Vec<&Variable> = variables::derivative_variables()
         .iter()
-        .filter(|v| {
-            (v.causality == Causality::Output && v.initial != Some(Initial::Exact))
-                || v.causality == Causality::CalculatedParameter
-        })
+        .map(|&vr| &vars[vr as usize])
         .collect();
+    let initial = initial_unknowns(vars);
     w.create_element("ModelStructure")
         .write_inner_content(|w| {
-            if !outputs.is_empty() {
-                w.create_element("Outputs").write_inner_content(|w| {
-                    for v in &outputs {
-                        empty(w, "Unknown", &output_dependencies(v, vars))?;
+            w.create_element("Outputs").write_inner_content(|w| {
+                for v in &outputs {
+                    empty(w, "Unknown", &unknown_with_dependencies(v))?;
+                }
+                Ok(())
+            })?;
+            // In state-vector order: the order of fmi2GetContinuousStates.
+            w.create_element("Derivatives").write_inner_content(|w| {
+                for v in &derivatives {
+                    empty(w, "Unknown", &unknown_with_dependencies(v))?;
+                }
+                Ok(())
+            })?;
+            w.create_element("InitialUnknowns")
+                .write_inner_content(|w| {
+                    for v in &initial {
+                        let mut a: Attrs = vec![("index", index_of(v).to_string())];
+                        if v.zero_at_start {
+                            a.push(("dependencies", String::new()));
+                            a.push(("dependenciesKind", String::new()));
+                        }
+                        empty(w, "Unknown", &a)?;
                     }
                     Ok(())
                 })?;
-            }
-            if !initial.is_empty() {
-                w.create_element("InitialUnknowns")
-                    .write_inner_content(|w| {
-                        for v in &initial {
-                            let mut a: Attrs = vec![("index", index_of(v).to_string())];
-                            if v.zero_at_start {
-                                a.push(("dependencies", String::new()));
-                                a.push(("dependenciesKind", String::new()));
-                            }
-                            empty(w, "Unknown", &a)?;
-                        }
-                        Ok(())
-                    })?;
-            }
             Ok(())
         })?;
     Ok(())
@@ -251,6 +290,7 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
                     c.provides_directional_derivative.to_string(),
                 ),
             ];
+            empty(w, "ModelExchange", &model_exchange_attrs())?;
             empty(w, "CoSimulation", &cs)?;
             write_units(w)?;
             write_log_categories(w)?;
@@ -344,16 +384,25 @@ mod tests {
             .filter(|v| v.causality == Causality::Output)
             .count();
         assert_eq!(outputs.matches("<Unknown ").count(), n_out);
-        // The terminal current feeds through from U (index 1); the tip angle does not.
+        // The terminal current depends on U (index 1) and the cell charges; the tip angle
+        // on the joint angles only.
+        let index = |name: &str| (variables::by_name(name).unwrap().vr + 1).to_string();
         let i = variables::by_name("i").unwrap();
+        let mut deps = vec![index("U")];
+        deps.extend((1..=5).map(|k| index(&format!("Q_cell[{k}]"))));
         assert!(outputs.contains(&format!(
-            "<Unknown index=\"{}\" dependencies=\"1\" dependenciesKind=\"dependent\"/>",
-            i.vr + 1
+            "<Unknown index=\"{}\" dependencies=\"{}\" dependenciesKind=\"{}\"/>",
+            i.vr + 1,
+            deps.join(" "),
+            vec!["dependent"; 6].join(" ")
         )));
         let th = variables::by_name("theta_tip").unwrap();
+        let deps: Vec<String> = (1..=5).map(|k| index(&format!("theta[{k}]"))).collect();
         assert!(outputs.contains(&format!(
-            "<Unknown index=\"{}\" dependencies=\"\" dependenciesKind=\"\"/>",
-            th.vr + 1
+            "<Unknown index=\"{}\" dependencies=\"{}\" dependenciesKind=\"{}\"/>",
+            th.vr + 1,
+            deps.join(" "),
+            vec!["dependent"; 5].join(" ")
         )));
     }
 }

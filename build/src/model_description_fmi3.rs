@@ -21,12 +21,15 @@ use quick_xml::Writer;
 use trilayer_fmu::interface::instantiation_token;
 use trilayer_fmu::interface::{AUTHOR, CAPABILITIES, DESCRIPTION, MODEL_IDENTIFIER, VERSION};
 use trilayer_fmu::variables::time_value_reference;
-use trilayer_fmu::variables::{self, Causality, Initial, Slot, Start, VarType, Variable};
+use trilayer_fmu::variables::{self, Causality, Start, VarType, Variable};
 
 use crate::model_description::{
     comment, empty, fmt_real, number_for, render, write_default_experiment, write_log_categories,
     write_units, Attrs, GENERATION_DATE_AND_TIME,
 };
+
+/// Whether the FMI 3.0 FMU declares `<ModelExchange>` (its exports are implemented).
+const FMI3_MODEL_EXCHANGE: bool = false;
 
 /// Path of the committed file, relative to the repository root.
 pub const PATH: &str = "modelDescription/fmi3/modelDescription.xml";
@@ -56,6 +59,12 @@ fn variable_attrs(v: &Variable) -> Attrs {
     if let Some(max) = v.max {
         a.push(("max", number_for(v.ty, max)));
     }
+    if let Some(state) = v.derivative_of {
+        a.push(("derivative", state.to_string()));
+    }
+    if let Some(nominal) = v.nominal {
+        a.push(("nominal", fmt_real(nominal)));
+    }
     if let Some(start) = v.start {
         let s = match start {
             Start::Real(x) => fmt_real(x),
@@ -83,20 +92,16 @@ fn write_variables(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Resul
     Ok(())
 }
 
-/// The value references of the inputs an output depends on directly (feed-through).
-fn output_dependencies(v: &Variable, vars: &[Variable]) -> Attrs {
-    let mut vrs: Vec<u32> = v
-        .depends_on_inputs
+/// `valueReference`, `dependencies` / `dependenciesKind` of an output or a state
+/// derivative: its exact dependencies on the continuous states and the inputs
+/// (`variables::dependencies`), all of kind `dependent`.
+fn unknown_with_dependencies(v: &Variable) -> Attrs {
+    let deps: Vec<String> = variables::dependencies(v.vr)
+        .unwrap_or(&[])
         .iter()
-        .filter_map(|inp| {
-            vars.iter()
-                .find(|x| matches!(x.slot, Slot::Input(i) if i == *inp))
-                .map(|x| x.vr)
-        })
+        .map(u32::to_string)
         .collect();
-    vrs.sort_unstable();
-    let deps: Vec<String> = vrs.iter().map(u32::to_string).collect();
-    let kinds: Vec<&str> = vrs.iter().map(|_| "dependent").collect();
+    let kinds: Vec<&str> = deps.iter().map(|_| "dependent").collect();
     vec![
         ("valueReference", v.vr.to_string()),
         ("dependencies", deps.join(" ")),
@@ -104,17 +109,41 @@ fn output_dependencies(v: &Variable, vars: &[Variable]) -> Attrs {
     ]
 }
 
+/// `<ModelExchange>` (FMI 3.0 §3): the shared capability flags; no event mode needed,
+/// no completed-integrator-step work; adjoint derivatives from the same matrices.
+fn model_exchange_attrs() -> Attrs {
+    let c = &CAPABILITIES;
+    let flag = |b: bool| b.to_string();
+    vec![
+        ("modelIdentifier", MODEL_IDENTIFIER.into()),
+        ("needsCompletedIntegratorStep", "false".into()),
+        ("canGetAndSetFMUState", flag(c.can_get_and_set_fmu_state)),
+        ("canSerializeFMUState", flag(c.can_serialize_fmu_state)),
+        (
+            "providesDirectionalDerivatives",
+            flag(c.provides_directional_derivative),
+        ),
+        (
+            "providesAdjointDerivatives",
+            flag(c.provides_directional_derivative),
+        ),
+    ]
+}
+
 fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Result<()> {
     w.create_element("ModelStructure")
         .write_inner_content(|w| {
             for v in vars.iter().filter(|v| v.causality == Causality::Output) {
-                empty(w, "Output", &output_dependencies(v, vars))?;
+                empty(w, "Output", &unknown_with_dependencies(v))?;
             }
-            // As in FMI 2.0: outputs with initial calculated and the calculated parameters.
-            for v in vars.iter().filter(|v| {
-                (v.causality == Causality::Output && v.initial != Some(Initial::Exact))
-                    || v.causality == Causality::CalculatedParameter
-            }) {
+            // In state-vector order: the order of fmi3GetContinuousStates.
+            for &vr in variables::derivative_variables() {
+                let v = &vars[vr as usize];
+                empty(w, "ContinuousStateDerivative", &unknown_with_dependencies(v))?;
+            }
+            // As in FMI 2.0: outputs with initial calculated, the calculated parameters,
+            // the continuous states and their derivatives.
+            for v in crate::model_description::initial_unknowns(vars) {
                 let mut a: Attrs = vec![("valueReference", v.vr.to_string())];
                 if v.zero_at_start {
                     a.push(("dependencies", String::new()));
@@ -168,6 +197,9 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
                     flag(c.provides_directional_derivative),
                 ),
             ];
+            if FMI3_MODEL_EXCHANGE {
+                empty(w, "ModelExchange", &model_exchange_attrs())?;
+            }
             empty(w, "CoSimulation", &cs)?;
             write_units(w)?;
             write_log_categories(w)?;

@@ -12,10 +12,6 @@ use super::status::{Failure, FmiResult};
 use super::version::Version;
 
 const _: () = assert!(
-    !CAPABILITIES.provides_directional_derivative,
-    "GetDirectionalDerivative has no implementation"
-);
-const _: () = assert!(
     CAPABILITIES.max_output_derivative_order == 0,
     "the output-derivative functions have no implementation"
 );

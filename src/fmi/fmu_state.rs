@@ -160,6 +160,17 @@ impl<V: Version> Instance<V> {
         require::<V>(Capability::FmuState)?;
         // SAFETY: common contract.
         let saved = unsafe { handle::<V>(s, V::STATE_ARG.0) }?;
+        if let Some(me) = saved.value.machine.model_exchange() {
+            if me != self.model_exchange {
+                let kind = |me: bool| if me { "Model Exchange" } else { "Co-Simulation" };
+                return Err(Failure::error(format!(
+                    "the FMU state was taken in {} state {}; this instance is {}",
+                    kind(me),
+                    saved.value.machine.name(),
+                    kind(self.model_exchange)
+                )));
+            }
+        }
         self.machine = saved.value.machine;
         self.core = saved.value.core.clone();
         Ok(Status::Ok)

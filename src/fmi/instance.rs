@@ -25,6 +25,8 @@ pub struct Instance<V: Version> {
     /// Where the instance is in the version's call sequence.
     pub machine: V::State,
     pub core: Simulation,
+    /// Instantiated for Model Exchange (src/fmi/model_exchange.rs), else Co-Simulation.
+    pub model_exchange: bool,
 }
 
 impl<V: Version> Tag for Instance<V> {
@@ -40,6 +42,7 @@ impl<V: Version> Instance<V> {
             call,
             machine: V::State::INSTANTIATED,
             core: Simulation::with_start_values(),
+            model_exchange: false,
         }
     }
 

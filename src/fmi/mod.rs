@@ -15,9 +15,11 @@
 //! - [`instance`]: the instance of any version and its shared life cycle;
 //! - [`access`]: the shared get/set rules through the variable table;
 //! - [`capabilities`]: the calls the declared capability flags switch off, refused;
-//! - [`fmu_state`]: the FMU-state envelope and its six operations.
+//! - [`fmu_state`]: the FMU-state envelope and its six operations;
+//! - [`model_exchange`]: the Model Exchange calls of any version (time, states,
+//!   derivatives, nominals, event iteration) and the directional derivatives.
 //!
-//! ARCHITECTURE.md describes how a Model Exchange interface would plug in.
+//! ARCHITECTURE.md describes how Model Exchange plugs in.
 
 pub mod access;
 pub mod args;
@@ -27,6 +29,7 @@ pub mod guard;
 pub mod handle;
 pub mod instance;
 pub mod logging;
+pub mod model_exchange;
 pub mod status;
 pub mod version;
 

@@ -40,6 +40,13 @@ pub trait Machine: Copy + Eq + Debug + 'static {
     /// `None`: no FMU state is taken in this state.
     fn saved_initialization(self) -> Option<Option<bool>>;
 
+    /// Is the state one of Model Exchange only (`Some(true)`), of Co-Simulation only
+    /// (`Some(false)`), or shared (`None`)? An FMU state of one kind is refused by an
+    /// instance of the other.
+    fn model_exchange(self) -> Option<bool> {
+        None
+    }
+
     /// Before ExitInitializationMode: parameters may still change.
     fn configuring(self) -> bool {
         self == Self::INSTANTIATED || self == Self::INITIALIZATION_MODE

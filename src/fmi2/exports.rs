@@ -1,5 +1,5 @@
-//! The exported functions of FMI 2.0 (common + Co-Simulation, every one of
-//! `crate::interface::FMI2_CS_FUNCTION_NAMES`). Each body converts the C arguments with
+//! The exported functions of FMI 2.0 (common + Co-Simulation; Model Exchange in
+//! `model_exchange.rs`; together every one of `crate::interface::FMI2_CS_FUNCTION_NAMES`). Each body converts the C arguments with
 //! the neutral helpers (`src/fmi/args.rs`) and hands off to safe code (the neutral
 //! instance and get/set rules, `instance.rs`, `dispatch.rs`) inside the guard of
 //! `boundary.rs`. Every export is checked against its `fmi2XxxTYPE` of `types.rs` at
@@ -24,7 +24,7 @@ use crate::fmi::status::Status;
 use super::boundary::{guarded, guarded_unchecked};
 use super::instance::Instance;
 use super::logger::Logger;
-use super::state_machine::Call;
+use super::state_machine::{Call, MachineState};
 use super::types::fmi2Status;
 use super::types::*;
 use super::Fmi2;
@@ -171,11 +171,13 @@ pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2St
 pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
     // SAFETY: common contract.
     unsafe {
-        guarded(
-            c,
-            Call::ExitInitializationMode,
-            Instance::exit_initialization_mode,
-        )
+        guarded(c, Call::ExitInitializationMode, |i| {
+            if i.model_exchange {
+                i.exit_initialization_mode_me(MachineState::EventMode)
+            } else {
+                i.exit_initialization_mode()
+            }
+        })
     }
 }
 
@@ -296,24 +298,30 @@ pub unsafe extern "C" fn fmi2SetString(
     }
 }
 
-/// Not provided (`interface::CAPABILITIES`): logs why and returns fmi2Error.
+/// The exact directional derivative of outputs and state derivatives with respect to
+/// inputs (and, Model Exchange, continuous states), from the model's analytic Jacobian.
 ///
 /// # Safety
-/// Common contract.
+/// Common contract; the arrays hold `nUnknown` / `nKnown` elements.
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
-    // SAFETY: common contract; no other argument is read.
+    // SAFETY: common contract; pointers are checked by the helpers.
     unsafe {
-        guarded(c, Call::GetDirectionalDerivative, |_| {
-            capabilities::refuse::<Fmi2>(Capability::DirectionalDerivative)
+        guarded(c, Call::GetDirectionalDerivative, |i| {
+            capabilities::require::<Fmi2>(Capability::DirectionalDerivative)?;
+            let unknowns = slice(vUnknown_ref, nUnknown, "vUnknown_ref[]")?;
+            let knowns = slice(vKnown_ref, nKnown, "vKnown_ref[]")?;
+            let seed = slice(dvKnown, nKnown, "dvKnown[]")?;
+            let out = slice_mut(dvUnknown, nUnknown, "dvUnknown[]")?;
+            i.directional_derivative(unknowns, knowns, seed, out)
         })
     }
 }
@@ -337,6 +345,7 @@ pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     // SAFETY: common contract; the helpers check NULL against nvr.
     unsafe {
         guarded(c, Call::SetRealInputDerivatives, |i| {
+            i.require_kind(false)?;
             capabilities::require::<Fmi2>(Capability::InputDerivatives)?;
             let vr = slice(vr, nvr, "vr[]")?;
             let order = slice(order, nvr, "order[]")?;

@@ -31,13 +31,7 @@ impl Instance {
         if instance_name.is_empty() {
             return Err((logger, "instanceName is empty".into()));
         }
-        if fmu_type == fmi2ModelExchange {
-            return Err((
-                logger,
-                "fmuType fmi2ModelExchange is not supported: this FMU is Co-Simulation only".into(),
-            ));
-        }
-        if fmu_type != fmi2CoSimulation {
+        if fmu_type != fmi2CoSimulation && fmu_type != fmi2ModelExchange {
             return Err((
                 logger,
                 format!("fmuType {} is not a valid fmi2Type", fmu_type.0),
@@ -50,7 +44,9 @@ impl Instance {
                 format!("GUID {guid} does not match this FMU's GUID {expected}"),
             ));
         }
-        Ok(Instance::new(logger, "fmi2Instantiate"))
+        let mut instance = Instance::new(logger, "fmi2Instantiate");
+        instance.model_exchange = fmu_type == fmi2ModelExchange;
+        Ok(instance)
     }
 
     pub fn get_status(&self, kind: fmi2StatusKind) -> FmiResult<Status> {

@@ -1,4 +1,5 @@
-//! The FMI 2.0 Co-Simulation C ABI: the only module with `unsafe`. Knows no physics.
+//! The FMI 2.0 C ABI, Co-Simulation and Model Exchange from one library: the only module
+//! with `unsafe`. Knows no physics.
 //!
 //! Only what is FMI 2.0's lives here; the guard, the instance, the get/set rules, the
 //! capabilities and the FMU-state envelope are the neutral core's (`src/fmi/`), and this
@@ -29,8 +30,12 @@
 //!   does not clear it (importers call the two in either order). After a ramped step the
 //!   input holds its value at the end of the step (readable with fmi2GetReal).
 //! - **Output derivatives** are not provided (`maxOutputDerivativeOrder="0"` in the
-//!   modelDescription): fmi2GetRealOutputDerivatives logs that and returns fmi2Error, as
-//!   does fmi2GetDirectionalDerivative (`providesDirectionalDerivative="false"`).
+//!   modelDescription): fmi2GetRealOutputDerivatives logs that and returns fmi2Error.
+//! - **Directional derivatives** are exact (the model's analytic Jacobian): outputs and
+//!   state derivatives with respect to inputs, and in Model Exchange also to states.
+//! - **Model Exchange** ([`model_exchange`]) supports the state vector of the
+//!   modelDescription only (n = 5 with inertia): fmi2ExitInitializationMode refuses other
+//!   parameters, naming them. No event indicators, no events.
 //! - **FMU states across instances.** An FMU state holds the whole instance state,
 //!   parameters included, so SetFMUstate of a state taken from any instance of this FMU
 //!   (any `n`) works: the instance takes over those parameters. Serialized bytes carry no
@@ -53,6 +58,7 @@ pub mod exports;
 pub mod exports_state;
 pub mod instance;
 pub mod logger;
+pub mod model_exchange;
 pub mod state_machine;
 pub mod types;
 

@@ -1,6 +1,11 @@
-//! The FMI 2.0 Co-Simulation call-order state machine (spec 4.2.4, "state machine of
-//! calling sequence from master to slave") as data: one const table of allowed states
-//! per function, and one check.
+//! The FMI 2.0 call-order state machines of Co-Simulation (spec 4.2.4, "state machine of
+//! calling sequence from master to slave") and Model Exchange (spec 3.2.3) as data: one
+//! const table of allowed states per function, and one check. Both share instantiated,
+//! initializationMode, terminated, error and fatal; an ME instance leaves
+//! initializationMode to eventMode, a CS one to stepComplete, so the rows of the
+//! functions of one interface never allow them in the states of the other. In the shared
+//! states the functions of the other interface are refused by the instance's kind
+//! (`Instance::model_exchange`).
 //!
 //! Deviations from the spec's table, both towards importers as they really are
 //! (docs/importers.md, items 1 and 7):
@@ -34,10 +39,14 @@ pub enum MachineState {
     Terminated = 7,
     Error = 8,
     Fatal = 9,
+    /// Model Exchange (spec 3.2.3): after fmi2ExitInitializationMode and fmi2EnterEventMode.
+    EventMode = 10,
+    /// Model Exchange: between fmi2EnterContinuousTimeMode and fmi2EnterEventMode.
+    ContinuousTimeMode = 11,
 }
 
 impl MachineState {
-    pub const ALL: [MachineState; 10] = [
+    pub const ALL: [MachineState; 12] = [
         MachineState::Start,
         MachineState::Instantiated,
         MachineState::InitializationMode,
@@ -48,6 +57,8 @@ impl MachineState {
         MachineState::Terminated,
         MachineState::Error,
         MachineState::Fatal,
+        MachineState::EventMode,
+        MachineState::ContinuousTimeMode,
     ];
 
     const fn bit(self) -> u16 {
@@ -67,6 +78,8 @@ impl MachineState {
             MachineState::Terminated => "terminated",
             MachineState::Error => "error",
             MachineState::Fatal => "fatal",
+            MachineState::EventMode => "eventMode",
+            MachineState::ContinuousTimeMode => "continuousTimeMode",
         }
     }
 
@@ -120,6 +133,17 @@ pub enum Call {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    // Model Exchange (fmi2FunctionTypes.h, "Types for Functions for FMI2 for Model Exchange").
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 use MachineState as S;
@@ -134,8 +158,10 @@ const fn mask(states: &[MachineState]) -> u16 {
     m
 }
 
+/// The Model Exchange states after initialization.
+const ME: u16 = mask(&[S::EventMode, S::ContinuousTimeMode]);
 /// Every state but `start` and `fatal`.
-const ALIVE: u16 = mask(&[
+const ALIVE: u16 = ME | mask(&[
     S::Instantiated,
     S::InitializationMode,
     S::StepComplete,
@@ -146,7 +172,7 @@ const ALIVE: u16 = mask(&[
     S::Error,
 ]);
 /// Every state in which the instance exists and is not busy or broken.
-const IDLE: u16 = mask(&[
+const IDLE: u16 = ME | mask(&[
     S::Instantiated,
     S::InitializationMode,
     S::StepComplete,
@@ -156,7 +182,12 @@ const IDLE: u16 = mask(&[
     S::Error,
 ]);
 const GET: u16 = IDLE;
-const SET: u16 = mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+const SET: u16 = ME | mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+/// The set functions of Co-Simulation only.
+const SET_CS: u16 = mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+/// Where the Model Exchange getters answer (spec 3.2.3, plus initializationMode, where the
+/// initial values are computed on demand as for fmi2GetReal).
+const ME_GET: u16 = ME | mask(&[S::InitializationMode, S::Terminated, S::Error]);
 const STATUS: u16 = mask(&[
     S::StepComplete,
     S::StepInProgress,
@@ -166,7 +197,7 @@ const STATUS: u16 = mask(&[
 
 impl Call {
     /// The number of rows: every function of `FMI2_CS_FUNCTION_NAMES` but fmi2FreeInstance.
-    pub const COUNT: usize = Call::GetStringStatus as usize + 1;
+    pub const COUNT: usize = Call::GetNominalsOfContinuousStates as usize + 1;
 }
 
 const _: () = assert!(
@@ -183,7 +214,7 @@ const ALLOWED: [u16; Call::COUNT] = [
     /* SetupExperiment */ mask(&[S::Instantiated]),
     /* EnterInitializationMode */ mask(&[S::Instantiated]),
     /* ExitInitializationMode */ mask(&[S::InitializationMode]),
-    /* Terminate */ mask(&[S::StepComplete, S::StepFailed]),
+    /* Terminate */ ME | mask(&[S::StepComplete, S::StepFailed]),
     /* Reset */ IDLE,
     /* GetReal */ GET,
     /* GetInteger */ GET,
@@ -200,7 +231,7 @@ const ALLOWED: [u16; Call::COUNT] = [
     /* SerializeFMUstate */ IDLE,
     /* DeSerializeFMUstate */ IDLE,
     /* GetDirectionalDerivative */
-    mask(&[
+    ME | mask(&[
         S::InitializationMode,
         S::StepComplete,
         S::StepFailed,
@@ -208,7 +239,7 @@ const ALLOWED: [u16; Call::COUNT] = [
         S::Terminated,
         S::Error,
     ]),
-    /* SetRealInputDerivatives */ SET,
+    /* SetRealInputDerivatives */ SET_CS,
     /* GetRealOutputDerivatives */
     mask(&[
         S::StepComplete,
@@ -224,6 +255,16 @@ const ALLOWED: [u16; Call::COUNT] = [
     /* GetIntegerStatus */ STATUS,
     /* GetBooleanStatus */ STATUS,
     /* GetStringStatus */ STATUS,
+    /* EnterEventMode */ ME,
+    /* NewDiscreteStates */ mask(&[S::EventMode]),
+    /* EnterContinuousTimeMode */ mask(&[S::EventMode]),
+    /* CompletedIntegratorStep */ mask(&[S::ContinuousTimeMode]),
+    /* SetTime */ ME,
+    /* SetContinuousStates */ mask(&[S::ContinuousTimeMode]),
+    /* GetDerivatives */ ME_GET,
+    /* GetEventIndicators */ ME_GET,
+    /* GetContinuousStates */ ME_GET,
+    /* GetNominalsOfContinuousStates */ ME_GET | mask(&[S::Instantiated]),
 ];
 
 impl Call {
@@ -266,6 +307,7 @@ impl Machine for MachineState {
         match self {
             S::Start | S::StepInProgress | S::Fatal => None,
             S::StepComplete | S::StepFailed | S::StepCanceled | S::Terminated => Some(Some(true)),
+            S::EventMode | S::ContinuousTimeMode => Some(Some(true)),
             S::Instantiated | S::InitializationMode => Some(Some(false)),
             S::Error => Some(None),
         }
@@ -324,6 +366,6 @@ mod tests {
             assert!(check(Call::GetVersion, s).is_ok());
             assert_eq!(MachineState::from_byte(s.to_byte()), Some(s));
         }
-        assert_eq!(MachineState::from_byte(10), None);
+        assert_eq!(MachineState::from_byte(12), None);
     }
 }

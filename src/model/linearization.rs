@@ -103,7 +103,75 @@ impl Linearization {
     }
 }
 
+/// The structural sparsity of A, B, C, D: which entries can be non-zero.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pattern {
+    /// Per state derivative: the states and the inputs (indices) it depends on.
+    pub derivatives: Vec<(Vec<usize>, Vec<usize>)>,
+    /// Per output, in [`OUTPUT_IDS`] order: the states and the inputs it depends on.
+    pub outputs: Vec<(Vec<usize>, Vec<usize>)>,
+}
+
 impl Actuator {
+    /// The structural sparsity of the linearization (`dependencies` of the
+    /// modelDescription): the union of the non-zero entries of the analytic A, B, C, D at
+    /// generic points: every charge, angle, rate and input non-zero and distinct, the cell
+    /// voltages inside the laws' windows (where no law is clamped), so that no entry
+    /// vanishes by accident. A test checks that the entries outside it stay zero along the
+    /// default experiment.
+    pub fn pattern(&mut self) -> Pattern {
+        let (n, dim) = (self.n, self.dim);
+        let mut lin = Linearization::zeros(dim);
+        let mut a_nz = DMatrix::<bool>::from_element(dim, dim, false);
+        let mut b_nz = DMatrix::<bool>::from_element(dim, 3, false);
+        let mut c_nz = DMatrix::<bool>::from_element(N_OUTPUTS, dim, false);
+        let mut d_nz = DMatrix::<bool>::from_element(N_OUTPUTS, 3, false);
+        let driving = self.input;
+        for (p, sign) in [(0.0, 1.0), (1.0, -1.0), (2.0, 1.0)] {
+            let mut y = vec![0.0; dim];
+            for i in 0..n {
+                let x = (i as f64 + 1.0 + p) / (n as f64 + 3.0);
+                y[i] = sign * self.cell_charge(0.3 + 0.4 * x);
+                y[n + i] = self.theta0 + 0.05 * (x - 0.4);
+                if !self.massless {
+                    y[2 * n + i] = 0.3 * (0.7 - x);
+                }
+            }
+            self.set_input(Input {
+                t0: 0.0,
+                u: sign * (0.9 + 0.1 * p),
+                du: 0.0,
+                f_tip: [1e-5 * (1.0 + p), -2e-5],
+                df_tip: [0.0; 2],
+            });
+            self.linearize(0.0, &y, &mut lin);
+            let mark = |nz: &mut DMatrix<bool>, m: &DMatrix<f64>| {
+                for (z, v) in nz.iter_mut().zip(m.iter()) {
+                    *z |= *v != 0.0;
+                }
+            };
+            mark(&mut a_nz, &lin.a);
+            mark(&mut b_nz, &lin.b);
+            mark(&mut c_nz, &lin.c);
+            mark(&mut d_nz, &lin.d);
+        }
+        self.set_input(driving);
+        self.cache_valid = false;
+        let rows = |x: &DMatrix<bool>, u: &DMatrix<bool>| {
+            (0..x.nrows())
+                .map(|r| {
+                    let s = (0..x.ncols()).filter(|&c| x[(r, c)]).collect();
+                    let i = (0..3).filter(|&c| u[(r, c)]).collect();
+                    (s, i)
+                })
+                .collect()
+        };
+        Pattern {
+            derivatives: rows(&a_nz, &b_nz),
+            outputs: rows(&c_nz, &d_nz),
+        }
+    }
+
     /// The linearization at (t, y) with the inputs of `set_input` held at their values at
     /// `t` (their ramps play no part). `lin` is resized if needed. O(n³) (the dense A).
     pub fn linearize(&mut self, t: f64, y: &[f64], lin: &mut Linearization) {
@@ -395,6 +463,57 @@ mod tests {
             with_input(&mut a, k, h, true)
         }));
         worst
+    }
+
+    /// Along the default experiment (and under a tip force) no entry outside the
+    /// structural pattern is non-zero: the modelDescription's dependencies are complete.
+    #[test]
+    fn the_pattern_holds_along_the_default_experiment() {
+        let e = DEFAULT_EXPERIMENT;
+        let mut a = Actuator::new(Params::default()).unwrap();
+        let pattern = a.pattern();
+        let mut sim = Simulation::new(Params::default(), e.tolerance, e.start_time).unwrap();
+        let mut lin = Linearization::zeros(a.dim());
+        let mut dense = 0;
+        for k in 0..400 {
+            let t = sim.time();
+            let u = e.u_at(t);
+            sim.set_input(InputVar::U, u);
+            sim.set_input(InputVar::FTipY, if k > 200 { 3e-5 } else { 0.0 });
+            if k % 10 == 3 {
+                a.set_input(Input {
+                    t0: t,
+                    u,
+                    du: 0.0,
+                    f_tip: [0.0, sim.input(InputVar::FTipY)],
+                    df_tip: [0.0; 2],
+                });
+                a.linearize(t, sim.state_vector(), &mut lin);
+                for (rows, x, u) in [
+                    (&pattern.derivatives, &lin.a, &lin.b),
+                    (&pattern.outputs, &lin.c, &lin.d),
+                ] {
+                    for (r, (s, i)) in rows.iter().enumerate() {
+                        for c in 0..x.ncols() {
+                            assert!(s.contains(&c) || x[(r, c)] == 0.0, "row {r}, state {c}");
+                        }
+                        for c in 0..3 {
+                            assert!(i.contains(&c) || u[(r, c)] == 0.0, "row {r}, input {c}");
+                        }
+                        dense += s.len();
+                    }
+                }
+            }
+            sim.do_step(e.step_size).unwrap();
+        }
+        assert!(dense > 0);
+        // The block structure of system_jacobian.rs: θ̇_i = ω_i only; Q̇ does not feel the
+        // mechanics; θ̈ does not feel U directly.
+        let n = a.n();
+        assert_eq!(pattern.derivatives[n].0, vec![2 * n]);
+        assert!(pattern.derivatives[0].0.iter().all(|&c| c < n));
+        assert_eq!(pattern.derivatives[0].1, vec![0]);
+        assert_eq!(pattern.derivatives[2 * n].1, vec![1, 2]);
     }
 
     #[test]

@@ -40,7 +40,7 @@ mod tests;
 
 pub use input::{Input, InputVar, SquareWave};
 pub use laws::ClampEvents;
-pub use linearization::{output_row, Linearization, N_OUTPUTS, OUTPUT_IDS};
+pub use linearization::{output_row, Linearization, Pattern, N_OUTPUTS, OUTPUT_IDS};
 pub use outputs::{ConstantId, Constants, OutputId, Outputs, STATIONS};
 pub use params::{ParamError, Params, N_MAX};
 pub use scale::FORCE_FAR;
