@@ -346,7 +346,10 @@ pub fn dependencies(vr: u32) -> Option<&'static [u32]> {
         };
         vars.iter()
             .map(|v| match v.slot {
-                Slot::Output(id) => pattern.outputs.get(crate::model::output_row(id)).map(to_vrs),
+                Slot::Output(id) => pattern
+                    .outputs
+                    .get(crate::model::output_row(id))
+                    .map(to_vrs),
                 Slot::Derivative(k) => pattern.derivatives.get(k).map(to_vrs),
                 _ => None,
             })

@@ -139,7 +139,11 @@ fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io:
             // In state-vector order: the order of fmi3GetContinuousStates.
             for &vr in variables::derivative_variables() {
                 let v = &vars[vr as usize];
-                empty(w, "ContinuousStateDerivative", &unknown_with_dependencies(v))?;
+                empty(
+                    w,
+                    "ContinuousStateDerivative",
+                    &unknown_with_dependencies(v),
+                )?;
             }
             // As in FMI 2.0: outputs with initial calculated, the calculated parameters,
             // the continuous states and their derivatives.

@@ -42,7 +42,8 @@ pub const PACKAGE: Lock = Lock {
 pub const EXAMPLES: Lock = Lock {
     name: "examples",
     file: "requirements/examples.txt",
-    purpose: "Dask distributed, pyarrow and scipy, for the parameter studies and the fit of examples/",
+    purpose:
+        "Dask distributed, pyarrow and scipy, for the parameter studies and the fit of examples/",
 };
 /// pytest, libcosimpy, ruff: `test`.
 pub const TEST: Lock = Lock {

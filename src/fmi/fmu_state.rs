@@ -162,7 +162,13 @@ impl<V: Version> Instance<V> {
         let saved = unsafe { handle::<V>(s, V::STATE_ARG.0) }?;
         if let Some(me) = saved.value.machine.model_exchange() {
             if me != self.model_exchange {
-                let kind = |me: bool| if me { "Model Exchange" } else { "Co-Simulation" };
+                let kind = |me: bool| {
+                    if me {
+                        "Model Exchange"
+                    } else {
+                        "Co-Simulation"
+                    }
+                };
                 return Err(Failure::error(format!(
                     "the FMU state was taken in {} state {}; this instance is {}",
                     kind(me),

@@ -122,7 +122,7 @@ impl<V: Version> Instance<V> {
             return Err(Failure {
                 status: Status::Discard,
                 message: format!(
-                "the derivative of state {k} is not finite at time {} (the mass matrix is \
+                    "the derivative of state {k} is not finite at time {} (the mass matrix is \
                  not positive definite there): reduce the step",
                     self.core.time()
                 ),

@@ -2,7 +2,7 @@
 //! FMI2 for Model Exchange"): each unpacks its arguments and hands off to the neutral
 //! Model Exchange calls (`src/fmi/model_exchange.rs`) inside the guard; the call-order
 //! rows are in `state_machine.rs`. Common safety contract as in `exports.rs`.
-#![allow(non_snake_case, non_camel_case_types)]
+#![allow(non_snake_case)]
 
 use crate::fmi::args::{out_ref, slice, slice_mut};
 use crate::fmi::model_exchange::EventInfo;
@@ -11,34 +11,6 @@ use crate::fmi::status::Status;
 use super::boundary::guarded;
 use super::state_machine::{Call, MachineState};
 use super::types::*;
-
-/// `fmi2EventInfo` of fmi2FunctionTypes.h.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Default)]
-pub struct fmi2EventInfo {
-    pub newDiscreteStatesNeeded: fmi2Boolean,
-    pub terminateSimulation: fmi2Boolean,
-    pub nominalsOfContinuousStatesChanged: fmi2Boolean,
-    pub valuesOfContinuousStatesChanged: fmi2Boolean,
-    pub nextEventTimeDefined: fmi2Boolean,
-    pub nextEventTime: fmi2Real,
-}
-
-pub type fmi2EnterEventModeTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-pub type fmi2NewDiscreteStatesTYPE =
-    unsafe extern "C" fn(fmi2Component, *mut fmi2EventInfo) -> fmi2Status;
-pub type fmi2EnterContinuousTimeModeTYPE = unsafe extern "C" fn(fmi2Component) -> fmi2Status;
-pub type fmi2CompletedIntegratorStepTYPE = unsafe extern "C" fn(
-    fmi2Component,
-    fmi2Boolean,
-    *mut fmi2Boolean,
-    *mut fmi2Boolean,
-) -> fmi2Status;
-pub type fmi2SetTimeTYPE = unsafe extern "C" fn(fmi2Component, fmi2Real) -> fmi2Status;
-pub type fmi2SetContinuousStatesTYPE =
-    unsafe extern "C" fn(fmi2Component, *const fmi2Real, usize) -> fmi2Status;
-pub type fmi2GetRealVectorTYPE =
-    unsafe extern "C" fn(fmi2Component, *mut fmi2Real, usize) -> fmi2Status;
 
 fn boolean(b: bool) -> fmi2Boolean {
     if b {

@@ -161,26 +161,28 @@ const fn mask(states: &[MachineState]) -> u16 {
 /// The Model Exchange states after initialization.
 const ME: u16 = mask(&[S::EventMode, S::ContinuousTimeMode]);
 /// Every state but `start` and `fatal`.
-const ALIVE: u16 = ME | mask(&[
-    S::Instantiated,
-    S::InitializationMode,
-    S::StepComplete,
-    S::StepInProgress,
-    S::StepFailed,
-    S::StepCanceled,
-    S::Terminated,
-    S::Error,
-]);
+const ALIVE: u16 = ME
+    | mask(&[
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepInProgress,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+    ]);
 /// Every state in which the instance exists and is not busy or broken.
-const IDLE: u16 = ME | mask(&[
-    S::Instantiated,
-    S::InitializationMode,
-    S::StepComplete,
-    S::StepFailed,
-    S::StepCanceled,
-    S::Terminated,
-    S::Error,
-]);
+const IDLE: u16 = ME
+    | mask(&[
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+    ]);
 const GET: u16 = IDLE;
 const SET: u16 = ME | mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
 /// The set functions of Co-Simulation only.
@@ -299,6 +301,14 @@ impl Machine for MachineState {
 
     fn from_byte(b: u8) -> Option<Self> {
         MachineState::from_byte(b)
+    }
+
+    fn model_exchange(self) -> Option<bool> {
+        match self {
+            S::EventMode | S::ContinuousTimeMode => Some(true),
+            S::StepComplete | S::StepInProgress | S::StepFailed | S::StepCanceled => Some(false),
+            _ => None,
+        }
     }
 
     /// No state is taken in start, stepInProgress or fatal; the stepping states need an

@@ -309,7 +309,12 @@ impl Actuator {
         point(OutputId::XTip, OutputId::YTip, None, &mut lin.c);
         for k in 0..STATIONS {
             let s = l * k as f64 / (STATIONS - 1) as f64;
-            point(OutputId::ShapeX(k), OutputId::ShapeY(k), Some(s), &mut lin.c);
+            point(
+                OutputId::ShapeX(k),
+                OutputId::ShapeY(k),
+                Some(s),
+                &mut lin.c,
+            );
         }
         // Local voltages: v_k = u_k + i_k/g_s at the nodes, interpolated as `voltage_at`.
         let seg = self.seg;

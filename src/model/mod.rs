@@ -23,8 +23,8 @@
 mod electrical;
 mod input;
 mod laws;
-mod linearization;
 mod linalg;
+mod linearization;
 mod mechanics;
 mod mechanics_block;
 mod mechanics_jacobian;

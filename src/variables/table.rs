@@ -133,7 +133,15 @@ enum Block {
 }
 
 /// The energy outputs in state order after the three blocks.
-const ENERGY_OUTPUTS: [O; 7] = [O::WIn, O::WJoule, O::EEl, O::WAct, O::WExt, O::WDamp, O::WMod];
+const ENERGY_OUTPUTS: [O; 7] = [
+    O::WIn,
+    O::WJoule,
+    O::EEl,
+    O::WAct,
+    O::WExt,
+    O::WDamp,
+    O::WMod,
+];
 
 const POS: Option<f64> = Some(0.0);
 

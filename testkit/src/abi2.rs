@@ -1,5 +1,5 @@
 //! The FMI 2.0 C ABI as an importer sees it: the types of `fmi2TypesPlatform.h` and
-//! `fmi2FunctionTypes.h`, and the 34 functions of `fmi2Functions.h` declared `extern "C"`.
+//! `fmi2FunctionTypes.h`, and the 44 functions of `fmi2Functions.h` (Co-Simulation and Model Exchange) declared `extern "C"`.
 //! The declarations resolve to the FMU's `#[no_mangle]` exports, which the test binary
 //! links through the FMU's rlib: the tests call exactly the symbols an importer loads,
 //! never the FMU's Rust modules (those are private).
@@ -166,6 +166,26 @@ extern "C" {
         _: fmi2StatusKind,
         _: *mut fmi2String,
     ) -> fmi2Status;
+    // Model Exchange.
+    pub fn fmi2EnterEventMode(_: fmi2Component) -> fmi2Status;
+    pub fn fmi2NewDiscreteStates(_: fmi2Component, _: *mut fmi2EventInfo) -> fmi2Status;
+    pub fn fmi2EnterContinuousTimeMode(_: fmi2Component) -> fmi2Status;
+    pub fn fmi2CompletedIntegratorStep(
+        _: fmi2Component,
+        _: fmi2Boolean,
+        _: *mut fmi2Boolean,
+        _: *mut fmi2Boolean,
+    ) -> fmi2Status;
+    pub fn fmi2SetTime(_: fmi2Component, _: fmi2Real) -> fmi2Status;
+    pub fn fmi2SetContinuousStates(_: fmi2Component, _: *const fmi2Real, _: usize) -> fmi2Status;
+    pub fn fmi2GetDerivatives(_: fmi2Component, _: *mut fmi2Real, _: usize) -> fmi2Status;
+    pub fn fmi2GetEventIndicators(_: fmi2Component, _: *mut fmi2Real, _: usize) -> fmi2Status;
+    pub fn fmi2GetContinuousStates(_: fmi2Component, _: *mut fmi2Real, _: usize) -> fmi2Status;
+    pub fn fmi2GetNominalsOfContinuousStates(
+        _: fmi2Component,
+        _: *mut fmi2Real,
+        _: usize,
+    ) -> fmi2Status;
 }
 
 // Each declaration has the type of its `fmi2XxxTYPE`: a mismatch does not compile.
@@ -204,4 +224,14 @@ const _: () = {
     let _: fmi2GetIntegerStatusTYPE = fmi2GetIntegerStatus;
     let _: fmi2GetBooleanStatusTYPE = fmi2GetBooleanStatus;
     let _: fmi2GetStringStatusTYPE = fmi2GetStringStatus;
+    let _: fmi2EnterEventModeTYPE = fmi2EnterEventMode;
+    let _: fmi2NewDiscreteStatesTYPE = fmi2NewDiscreteStates;
+    let _: fmi2EnterContinuousTimeModeTYPE = fmi2EnterContinuousTimeMode;
+    let _: fmi2CompletedIntegratorStepTYPE = fmi2CompletedIntegratorStep;
+    let _: fmi2SetTimeTYPE = fmi2SetTime;
+    let _: fmi2SetContinuousStatesTYPE = fmi2SetContinuousStates;
+    let _: fmi2GetRealVectorTYPE = fmi2GetDerivatives;
+    let _: fmi2GetRealVectorTYPE = fmi2GetEventIndicators;
+    let _: fmi2GetRealVectorTYPE = fmi2GetContinuousStates;
+    let _: fmi2GetRealVectorTYPE = fmi2GetNominalsOfContinuousStates;
 };

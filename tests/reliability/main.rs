@@ -7,5 +7,6 @@ mod extreme;
 mod fuzz_corpus;
 mod matrix;
 mod matrix_params;
+mod model_exchange;
 mod scale;
 mod threads;
