@@ -29,7 +29,7 @@ use crate::model_description::{
 };
 
 /// Whether the FMI 3.0 FMU declares `<ModelExchange>` (its exports are implemented).
-const FMI3_MODEL_EXCHANGE: bool = false;
+const FMI3_MODEL_EXCHANGE: bool = true;
 
 /// Path of the committed file, relative to the repository root.
 pub const PATH: &str = "modelDescription/fmi3/modelDescription.xml";
@@ -248,14 +248,17 @@ mod tests {
             .filter(|v| v.causality == Causality::Output)
             .count();
         assert_eq!(xml.matches("<Output ").count(), n_out);
-        // The terminal current feeds through from U; the tip angle does not.
-        let (i, u) = (
-            variables::by_name("i").unwrap(),
-            variables::by_name("U").unwrap(),
-        );
+        // The terminal current depends on U and the cell charges, exactly.
+        let vr = |name: &str| variables::by_name(name).unwrap().vr.to_string();
+        let mut deps = vec![vr("U")];
+        deps.extend((1..=5).map(|k| vr(&format!("Q_cell[{k}]"))));
         assert!(xml.contains(&format!(
-            "<Output valueReference=\"{}\" dependencies=\"{}\" dependenciesKind=\"dependent\"/>",
-            i.vr, u.vr
+            "<Output valueReference=\"{}\" dependencies=\"{}\" dependenciesKind=\"{}\"/>",
+            vr("i"),
+            deps.join(" "),
+            vec!["dependent"; 6].join(" ")
         )));
+        assert_eq!(xml.matches("<ContinuousStateDerivative ").count(), 22);
+        assert!(xml.contains("<ModelExchange modelIdentifier="));
     }
 }

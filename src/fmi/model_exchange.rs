@@ -163,6 +163,37 @@ impl<V: Version> Instance<V> {
     ) -> FmiResult {
         V::check_lengths(known_vrs.len(), seed.len())?;
         V::check_lengths(unknown_vrs.len(), out.len())?;
+        let (unknowns, knowns) = self.resolve(unknown_vrs, known_vrs)?;
+        self.core
+            .directional_derivative(&unknowns, &knowns, seed, out)
+            .map_err(sim_failure)?;
+        Ok(Status::Ok)
+    }
+
+    /// GetAdjointDerivative (FMI 3.0): `out = seedᵀ · ∂unknowns/∂knowns`, the same
+    /// entries transposed.
+    pub fn adjoint_derivative(
+        &mut self,
+        unknown_vrs: &[u32],
+        known_vrs: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> FmiResult {
+        V::check_lengths(unknown_vrs.len(), seed.len())?;
+        V::check_lengths(known_vrs.len(), out.len())?;
+        let (unknowns, knowns) = self.resolve(unknown_vrs, known_vrs)?;
+        self.core
+            .adjoint_derivative(&unknowns, &knowns, seed, out)
+            .map_err(sim_failure)?;
+        Ok(Status::Ok)
+    }
+
+    /// The unknowns and knowns of a partial-derivative call, checked.
+    fn resolve(
+        &mut self,
+        unknown_vrs: &[u32],
+        known_vrs: &[u32],
+    ) -> Result<(Vec<Unknown>, Vec<Known>), Failure> {
         let me = self.model_exchange;
         let var = |vr: u32| {
             variables()
@@ -215,9 +246,6 @@ impl<V: Version> Instance<V> {
         if me || by_state {
             self.core.check_model_exchange().map_err(sim_failure)?;
         }
-        self.core
-            .directional_derivative(&unknowns, &knowns, seed, out)
-            .map_err(sim_failure)?;
-        Ok(Status::Ok)
+        Ok((unknowns, knowns))
     }
 }

@@ -24,7 +24,7 @@ use super::boundary::guarded;
 use super::dispatch::{check_n_values, no_variables_of};
 use super::instance::{Instance, Instantiation};
 use super::logger::Logger;
-use super::state_machine::Call;
+use super::state_machine::{Call, MachineState};
 use super::types::*;
 use super::Fmi3;
 
@@ -161,11 +161,13 @@ pub unsafe extern "C" fn fmi3EnterInitializationMode(
 pub unsafe extern "C" fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: common contract.
     unsafe {
-        guarded(
-            instance,
-            Call::ExitInitializationMode,
-            Instance::exit_initialization_mode,
-        )
+        guarded(instance, Call::ExitInitializationMode, |i| {
+            if i.model_exchange {
+                i.exit_initialization_mode_me(MachineState::EventMode)
+            } else {
+                i.exit_initialization_mode()
+            }
+        })
     }
 }
 

@@ -1,6 +1,6 @@
-//! The FMI 3.0 functions that do not apply to this Co-Simulation FMU: Model Exchange,
-//! Scheduled Execution, clocks, Event Mode, Configuration Mode, variable dependencies and
-//! partial derivatives. Each one logs why it does not apply and returns fmi3Error (the
+//! The FMI 3.0 functions that do not apply to this FMU: Scheduled Execution, clocks,
+//! Configuration Mode, discrete states, variable dependencies and output derivatives
+//! (Model Exchange and the partial derivatives are in `model_exchange.rs`). Each one logs why it does not apply and returns fmi3Error (the
 //! two other instantiate functions: NULL), so by the FMI 3.0 rule the instance is then
 //! Terminated. None of their array arguments is read. The derivative functions are refused
 //! by the capabilities the modelDescription declares (`src/fmi/capabilities.rs`). At the
@@ -18,6 +18,7 @@ use crate::fmi::status::Status;
 use super::boundary::guarded;
 use super::exports::*;
 use super::logger::Logger;
+use super::model_exchange::*;
 use super::state_machine::Call;
 use super::types::*;
 use super::Fmi3;
@@ -38,29 +39,6 @@ fn refuse_instantiate(
         )
     });
     null_mut()
-}
-
-/// Model Exchange is not supported: logs why and returns NULL.
-///
-/// # Safety
-/// Strings are NULL or NUL-terminated; a non-NULL `logMessage` is callable.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-    _instanceName: fmi3String,
-    _instantiationToken: fmi3String,
-    _resourcePath: fmi3String,
-    _visible: fmi3Boolean,
-    loggingOn: fmi3Boolean,
-    instanceEnvironment: fmi3InstanceEnvironment,
-    logMessage: Option<fmi3LogMessageCallback>,
-) -> fmi3Instance {
-    refuse_instantiate(
-        "fmi3InstantiateModelExchange",
-        "Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)",
-        loggingOn,
-        instanceEnvironment,
-        logMessage,
-    )
 }
 
 /// Scheduled Execution is not supported: logs why and returns NULL.
@@ -108,8 +86,6 @@ macro_rules! not_provided {
 }
 
 not_provided! {
-    "this FMU has no Event Mode (eventModeUsed is refused at instantiation)":
-        fmi3EnterEventMode() => EnterEventMode;
     "this FMU has no clocks":
         fmi3GetClock(
             _valueReferences: *const fmi3ValueReference,
@@ -180,62 +156,11 @@ not_provided! {
             _dependencyKinds: *mut fmi3DependencyKind,
             _nDependencies: usize,
         ) => GetVariableDependencies;
-    "this FMU declares no providesAdjointDerivatives":
-        fmi3GetAdjointDerivative(
-            _unknowns: *const fmi3ValueReference,
-            _nUnknowns: usize,
-            _knowns: *const fmi3ValueReference,
-            _nKnowns: usize,
-            _seed: *const fmi3Float64,
-            _nSeed: usize,
-            _sensitivity: *mut fmi3Float64,
-            _nSensitivity: usize,
-        ) => GetAdjointDerivative;
     "this FMU has no structural parameters, so no Configuration Mode":
         fmi3EnterConfigurationMode() => EnterConfigurationMode;
         fmi3ExitConfigurationMode() => ExitConfigurationMode;
-    "this FMU has no discrete states and no Event Mode":
+    "this FMU has no discrete states (providesEvaluateDiscreteStates is not declared)":
         fmi3EvaluateDiscreteStates() => EvaluateDiscreteStates;
-        fmi3UpdateDiscreteStates(
-            _discreteStatesNeedUpdate: *mut fmi3Boolean,
-            _terminateSimulation: *mut fmi3Boolean,
-            _nominalsOfContinuousStatesChanged: *mut fmi3Boolean,
-            _valuesOfContinuousStatesChanged: *mut fmi3Boolean,
-            _nextEventTimeDefined: *mut fmi3Boolean,
-            _nextEventTime: *mut fmi3Float64,
-        ) => UpdateDiscreteStates;
-    "Model Exchange is not supported: this FMU is Co-Simulation only (no <ModelExchange> element)":
-        fmi3EnterContinuousTimeMode() => EnterContinuousTimeMode;
-        fmi3CompletedIntegratorStep(
-            _noSetFMUStatePriorToCurrentPoint: fmi3Boolean,
-            _enterEventMode: *mut fmi3Boolean,
-            _terminateSimulation: *mut fmi3Boolean,
-        ) => CompletedIntegratorStep;
-        fmi3SetTime(_time: fmi3Float64) => SetTime;
-        fmi3SetContinuousStates(
-            _continuousStates: *const fmi3Float64,
-            _nContinuousStates: usize,
-        ) => SetContinuousStates;
-        fmi3GetContinuousStateDerivatives(
-            _derivatives: *mut fmi3Float64,
-            _nContinuousStates: usize,
-        ) => GetContinuousStateDerivatives;
-        fmi3GetEventIndicators(
-            _eventIndicators: *mut fmi3Float64,
-            _nEventIndicators: usize,
-        ) => GetEventIndicators;
-        fmi3GetContinuousStates(
-            _continuousStates: *mut fmi3Float64,
-            _nContinuousStates: usize,
-        ) => GetContinuousStates;
-        fmi3GetNominalsOfContinuousStates(
-            _nominals: *mut fmi3Float64,
-            _nContinuousStates: usize,
-        ) => GetNominalsOfContinuousStates;
-        fmi3GetNumberOfEventIndicators(_nEventIndicators: *mut usize) => GetNumberOfEventIndicators;
-        fmi3GetNumberOfContinuousStates(
-            _nContinuousStates: *mut usize,
-        ) => GetNumberOfContinuousStates;
     "this FMU has no Event Mode (eventModeUsed is refused at instantiation); after fmi3ExitInitializationMode the FMU is in Step Mode already":
         fmi3EnterStepMode() => EnterStepMode;
     "Scheduled Execution is not supported: this FMU is Co-Simulation only":
@@ -243,30 +168,6 @@ not_provided! {
             _clockReference: fmi3ValueReference,
             _activationTime: fmi3Float64,
         ) => ActivateModelPartition;
-}
-
-/// Not provided: the modelDescription declares `providesDirectionalDerivatives="false"`.
-///
-/// # Safety
-/// Common contract; no other argument is read.
-#[no_mangle]
-pub unsafe extern "C" fn fmi3GetDirectionalDerivative(
-    instance: fmi3Instance,
-    _unknowns: *const fmi3ValueReference,
-    _nUnknowns: usize,
-    _knowns: *const fmi3ValueReference,
-    _nKnowns: usize,
-    _seed: *const fmi3Float64,
-    _nSeed: usize,
-    _sensitivity: *mut fmi3Float64,
-    _nSensitivity: usize,
-) -> fmi3Status {
-    // SAFETY: common contract; no other argument is read.
-    unsafe {
-        guarded(instance, Call::GetDirectionalDerivative, |_| {
-            refuse::<Fmi3>(Capability::DirectionalDerivative)
-        })
-    }
 }
 
 /// Not provided: the modelDescription's `maxOutputDerivativeOrder` is 0 (the default).

@@ -37,6 +37,7 @@ pub mod exports;
 pub mod exports_other;
 pub mod instance;
 pub mod logger;
+pub mod model_exchange;
 pub mod state_machine;
 pub mod types;
 

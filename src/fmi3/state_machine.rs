@@ -20,7 +20,11 @@
 //! standard allows anyway. Which *variable* may be set in which state is decided per
 //! variable in `dispatch.rs`.
 //!
-//! Functions the FMU does not provide (Model Exchange, Scheduled Execution, clocks,
+//! Model Exchange (§3.2) shares Instantiated, Initialization Mode and Terminated and has
+//! its own Event Mode and Continuous-Time Mode (its rows above); in the shared states the
+//! functions of the other interface are refused by the instance's kind.
+//!
+//! Functions the FMU does not provide (Scheduled Execution, clocks,
 //! configuration mode, event mode, derivatives, dependencies) are allowed in every live
 //! state here so that their body can say *why* they do not apply, instead of a bare
 //! "illegal call sequence"; they return fmi3Error, so the error rule applies to them too.
@@ -45,11 +49,15 @@ pub enum MachineState {
     Terminated = 5,
     /// After a caught panic: only fmi3FreeInstance is accepted.
     Fatal = 6,
+    /// Model Exchange: after fmi3ExitInitializationMode and fmi3EnterEventMode.
+    EventMode = 7,
+    /// Model Exchange: between fmi3EnterContinuousTimeMode and fmi3EnterEventMode.
+    ContinuousTimeMode = 8,
 }
 
 impl MachineState {
     /// Every state, in discriminant order.
-    pub const ALL: [MachineState; 7] = [
+    pub const ALL: [MachineState; 9] = [
         MachineState::Start,
         MachineState::Instantiated,
         MachineState::InitializationMode,
@@ -57,6 +65,8 @@ impl MachineState {
         MachineState::StepDiscarded,
         MachineState::Terminated,
         MachineState::Fatal,
+        MachineState::EventMode,
+        MachineState::ContinuousTimeMode,
     ];
 
     const fn bit(self) -> u16 {
@@ -73,6 +83,8 @@ impl MachineState {
             MachineState::StepDiscarded => "Step Mode after a discarded step",
             MachineState::Terminated => "Terminated",
             MachineState::Fatal => "fatal",
+            MachineState::EventMode => "Event Mode",
+            MachineState::ContinuousTimeMode => "Continuous-Time Mode",
         }
     }
 
@@ -259,22 +271,28 @@ const fn mask(states: &[MachineState]) -> u16 {
     m
 }
 
+/// The Model Exchange states after initialization.
+const ME: u16 = mask(&[S::EventMode, S::ContinuousTimeMode]);
+/// Where the Model Exchange getters answer (§3.2, plus Initialization Mode).
+const ME_GET: u16 = ME | mask(&[S::InitializationMode, S::Terminated]);
 /// Every state in which an instance exists and is not broken.
-const ALIVE: u16 = mask(&[
-    S::Instantiated,
-    S::InitializationMode,
-    S::StepMode,
-    S::StepDiscarded,
-    S::Terminated,
-]);
+const ALIVE: u16 = ME
+    | mask(&[
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepMode,
+        S::StepDiscarded,
+        S::Terminated,
+    ]);
 const GET: u16 = ALIVE;
 /// Step Mode after a discarded step is Step Mode (§4.2): inputs may be set there too.
-const SET: u16 = mask(&[
-    S::Instantiated,
-    S::InitializationMode,
-    S::StepMode,
-    S::StepDiscarded,
-]);
+const SET: u16 = ME
+    | mask(&[
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepMode,
+        S::StepDiscarded,
+    ]);
 
 impl Call {
     /// The number of rows: one per function of `FMI3_FUNCTION_NAMES`.
@@ -296,8 +314,8 @@ const ALLOWED: [u16; Call::COUNT] = [
     /* FreeInstance */ u16::MAX,
     /* EnterInitializationMode */ mask(&[S::Instantiated]),
     /* ExitInitializationMode */ mask(&[S::InitializationMode]),
-    /* EnterEventMode */ ALIVE,
-    /* Terminate */ mask(&[S::StepMode, S::StepDiscarded]),
+    /* EnterEventMode */ ME,
+    /* Terminate */ ME | mask(&[S::StepMode, S::StepDiscarded]),
     /* Reset */ ALIVE,
     /* GetFloat32 */ GET,
     /* GetFloat64 */ GET,
@@ -348,15 +366,15 @@ const ALLOWED: [u16; Call::COUNT] = [
     /* SetShiftDecimal */ ALIVE,
     /* SetShiftFraction */ ALIVE,
     /* EvaluateDiscreteStates */ ALIVE,
-    /* UpdateDiscreteStates */ ALIVE,
-    /* EnterContinuousTimeMode */ ALIVE,
-    /* CompletedIntegratorStep */ ALIVE,
-    /* SetTime */ ALIVE,
-    /* SetContinuousStates */ ALIVE,
-    /* GetContinuousStateDerivatives */ ALIVE,
-    /* GetEventIndicators */ ALIVE,
-    /* GetContinuousStates */ ALIVE,
-    /* GetNominalsOfContinuousStates */ ALIVE,
+    /* UpdateDiscreteStates */ mask(&[S::EventMode]),
+    /* EnterContinuousTimeMode */ mask(&[S::EventMode]),
+    /* CompletedIntegratorStep */ mask(&[S::ContinuousTimeMode]),
+    /* SetTime */ ME,
+    /* SetContinuousStates */ mask(&[S::ContinuousTimeMode]),
+    /* GetContinuousStateDerivatives */ ME_GET,
+    /* GetEventIndicators */ ME_GET,
+    /* GetContinuousStates */ ME_GET,
+    /* GetNominalsOfContinuousStates */ ME_GET,
     /* GetNumberOfEventIndicators */ ALIVE,
     /* GetNumberOfContinuousStates */ ALIVE,
     /* EnterStepMode */ ALIVE,
@@ -406,6 +424,15 @@ impl Machine for MachineState {
             S::StepMode | S::StepDiscarded => Some(Some(true)),
             S::Instantiated | S::InitializationMode => Some(Some(false)),
             S::Terminated => Some(None),
+            S::EventMode | S::ContinuousTimeMode => Some(Some(true)),
+        }
+    }
+
+    fn model_exchange(self) -> Option<bool> {
+        match self {
+            S::EventMode | S::ContinuousTimeMode => Some(true),
+            S::StepMode | S::StepDiscarded => Some(false),
+            _ => None,
         }
     }
 }
@@ -458,6 +485,6 @@ mod tests {
         assert!(check(Call::GetFloat64, S::Terminated).is_ok());
         assert!(check(Call::Terminate, S::StepDiscarded).is_ok());
         assert!(check(Call::Terminate, S::Instantiated).is_err());
-        assert_eq!(MachineState::from_byte(7), None);
+        assert_eq!(MachineState::from_byte(9), None);
     }
 }

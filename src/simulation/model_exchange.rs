@@ -170,6 +170,44 @@ impl Simulation {
     }
 }
 
+impl Simulation {
+    /// `out[j] = Σ_i seed[i] · ∂unknowns[i]/∂knowns[j]` at `time()` (FMI 3.0's
+    /// GetAdjointDerivative: the transposed product), from the same linearization.
+    pub fn adjoint_derivative(
+        &mut self,
+        unknowns: &[Unknown],
+        knowns: &[Known],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), SimError> {
+        if unknowns.len() != seed.len() || knowns.len() != out.len() {
+            return Err(SimError::Argument(format!(
+                "internal: {} unknowns with {} seeds, {} knowns with {} results",
+                unknowns.len(),
+                seed.len(),
+                knowns.len(),
+                out.len()
+            )));
+        }
+        if let Some(k) = seed.iter().position(|v| !v.is_finite()) {
+            return Err(SimError::Argument(format!(
+                "seed {k} = {} is not finite",
+                seed[k]
+            )));
+        }
+        // Column j of the transposed product is the directional derivative along e_j,
+        // weighted by the seed: one pass over the entries, no matrix formed.
+        let mut column = vec![0.0; unknowns.len()];
+        let mut result = vec![0.0; knowns.len()];
+        for (j, k) in knowns.iter().enumerate() {
+            self.directional_derivative(unknowns, std::slice::from_ref(k), &[1.0], &mut column)?;
+            result[j] = column.iter().zip(seed).map(|(c, s)| c * s).sum();
+        }
+        out.copy_from_slice(&result);
+        Ok(())
+    }
+}
+
 /// One entry ∂unknown/∂known of the linearization.
 fn partial(lin: &Linearization, u: Unknown, k: Known) -> f64 {
     match (u, k) {

@@ -50,7 +50,7 @@ fn cdylib() -> PathBuf {
 
 #[cfg(unix)]
 #[test]
-fn cdylib_exports_exactly_the_34_fmi2_and_75_fmi3_functions() {
+fn cdylib_exports_exactly_the_44_fmi2_and_75_fmi3_functions() {
     let out = std::process::Command::new("nm")
         .args(["-D", "--defined-only", "--format=posix"])
         .arg(cdylib())

@@ -137,11 +137,12 @@ fn every_one_of_the_34_functions_answers() {
             fmi2Error
         );
         assert!(fmu.last_message().contains("maxOutputDerivativeOrder"));
+        // ∂i/∂U, exact (providesDirectionalDerivative="true"): positive, the line conducts.
         assert_eq!(
             fmi2GetDirectionalDerivative(fmu.c, &vi, 1, &vu, 1, &one, &mut out),
-            fmi2Error
+            fmi2OK
         );
-        assert!(fmu.last_message().contains("providesDirectionalDerivative"));
+        assert!(out > 0.0, "∂i/∂U = {out}");
         assert_eq!(fmi2CancelStep(fmu.c), fmi2Error);
         assert_eq!(
             fmu.last_message(),
@@ -237,10 +238,11 @@ fn refused(name: &str, ty: fmi2Type, guid: &CStr) -> String {
 }
 
 #[test]
-fn instantiate_refuses_model_exchange_wrong_guid_and_empty_name() {
+fn instantiate_refuses_a_bad_fmu_type_wrong_guid_and_empty_name() {
+    // Model Exchange is an interface of this FMU (tests/reliability/model_exchange.rs).
     assert_eq!(
-        refused("a", fmi2ModelExchange, &guid()),
-        "fmi2Instantiate: fmuType fmi2ModelExchange is not supported: this FMU is Co-Simulation only"
+        refused("a", fmi2Type(2), &guid()),
+        "fmi2Instantiate: fmuType 2 is not a valid fmi2Type"
     );
     let m = refused(
         "a",

@@ -121,18 +121,15 @@ fn standard_allows(f: &str, s: State) -> bool {
     get || set || listed.contains(&f)
 }
 
-/// The functions this FMU does not provide (no Model Exchange, Scheduled Execution, clocks,
-/// Event Mode, Configuration Mode, dependencies or derivatives in its modelDescription):
+/// The functions this FMU does not provide (no Scheduled Execution, clocks, Configuration
+/// Mode, discrete states, dependencies or output derivatives in its modelDescription):
 /// in every state they answer fmi3Error with "not provided: <why>", not "illegal call
 /// sequence", which would not say why.
 const NOT_PROVIDED: &[&str] = &[
-    "fmi3EnterEventMode",
     "fmi3GetClock",
     "fmi3SetClock",
     "fmi3GetNumberOfVariableDependencies",
     "fmi3GetVariableDependencies",
-    "fmi3GetDirectionalDerivative",
-    "fmi3GetAdjointDerivative",
     "fmi3EnterConfigurationMode",
     "fmi3ExitConfigurationMode",
     "fmi3GetIntervalDecimal",
@@ -144,17 +141,6 @@ const NOT_PROVIDED: &[&str] = &[
     "fmi3SetShiftDecimal",
     "fmi3SetShiftFraction",
     "fmi3EvaluateDiscreteStates",
-    "fmi3UpdateDiscreteStates",
-    "fmi3EnterContinuousTimeMode",
-    "fmi3CompletedIntegratorStep",
-    "fmi3SetTime",
-    "fmi3SetContinuousStates",
-    "fmi3GetContinuousStateDerivatives",
-    "fmi3GetEventIndicators",
-    "fmi3GetContinuousStates",
-    "fmi3GetNominalsOfContinuousStates",
-    "fmi3GetNumberOfEventIndicators",
-    "fmi3GetNumberOfContinuousStates",
     "fmi3EnterStepMode",
     "fmi3GetOutputDerivatives",
     "fmi3ActivateModelPartition",
@@ -168,6 +154,38 @@ fn deviation(f: &str, s: State) -> Option<bool> {
         // Getters before initialization return start values and the initial outputs
         // (importers read there; later FMI 3 texts allow it too).
         State::Instantiated if is_get(f) => Some(true),
+        // The partial derivatives are computed on demand before initialization too.
+        State::Instantiated
+            if matches!(
+                f,
+                "fmi3GetDirectionalDerivative" | "fmi3GetAdjointDerivative"
+            ) =>
+        {
+            Some(true)
+        }
+        // The counts of Model Exchange answer in every state (0 event indicators, the
+        // state count of the parameters).
+        _ if matches!(
+            f,
+            "fmi3GetNumberOfEventIndicators" | "fmi3GetNumberOfContinuousStates"
+        ) =>
+        {
+            Some(true)
+        }
+        // The Model Exchange getters pass the table in the states both interfaces share;
+        // a Co-Simulation instance refuses them by its kind, naming it (not as an illegal
+        // call sequence).
+        State::InitializationMode | State::Terminated
+            if matches!(
+                f,
+                "fmi3GetContinuousStateDerivatives"
+                    | "fmi3GetEventIndicators"
+                    | "fmi3GetContinuousStates"
+                    | "fmi3GetNominalsOfContinuousStates"
+            ) =>
+        {
+            Some(true)
+        }
         // A step the solver gave up on is not repeated from where it gave up.
         State::StepModeAfterDiscard if f == "fmi3DoStep" => Some(false),
         _ => None,

@@ -96,7 +96,10 @@ fn other_interface_types_are_refused_with_the_reason() {
             Some(record),
         )
     };
-    assert!(me.is_null());
+    // Model Exchange is an interface of this FMU (tests/fmi3/model_exchange.rs).
+    assert!(!me.is_null());
+    // SAFETY: `me` is the live instance just made, freed once.
+    unsafe { fmi3FreeInstance(me) };
     // SAFETY: as above.
     let se = unsafe {
         fmi3InstantiateScheduledExecution(
@@ -114,11 +117,8 @@ fn other_interface_types_are_refused_with_the_reason() {
     };
     assert!(se.is_null());
     let r = log.records.lock().map(|r| r.clone()).unwrap_or_default();
-    assert_eq!(r.len(), 2);
+    assert_eq!(r.len(), 1);
     assert!(r[0]
-        .message
-        .starts_with("fmi3InstantiateModelExchange: Model Exchange is not supported"));
-    assert!(r[1]
         .message
         .starts_with("fmi3InstantiateScheduledExecution: Scheduled Execution is not supported"));
     assert!(r
@@ -130,9 +130,11 @@ fn other_interface_types_are_refused_with_the_reason() {
     // SAFETY: a live instance; no array is read.
     let st = unsafe { fmi3EnterEventMode(f.c) };
     assert_eq!(st, fmi3Error);
-    assert!(f
-        .last_message()
-        .starts_with("fmi3EnterEventMode: not provided: this FMU has no Event Mode"));
+    // Event Mode belongs to Model Exchange here: a Co-Simulation instance never reaches it.
+    assert_eq!(
+        f.last_message(),
+        "fmi3EnterEventMode: illegal call sequence (state Step Mode)"
+    );
 }
 
 #[test]
