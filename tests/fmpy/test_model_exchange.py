@@ -12,9 +12,9 @@ import zipfile
 import numpy as np
 import pytest
 from fmpy import simulate_fmu
-from fmpy.fmi2 import FMU2Model, fmi2EventInfo
 from fmpy.fmi1 import FMICallException
-from support import INTERVAL, STOP, grid, messages, recording_callbacks, signals, square_wave_table
+from fmpy.fmi2 import FMU2Model
+from support import INTERVAL, STOP, messages, recording_callbacks, signals, square_wave_table
 
 # Largest deviation of ME (CVODE) from CS, as a fraction of each output's range over the
 # run, both at the default tolerance 1e-6 (measured: 8.3e-6, E_pot of the default
@@ -108,3 +108,106 @@ def test_forward_euler_agrees_over_a_short_run(fmu_path):
     print(dev)
     # First order in h = 1 µs against the charging time of a cell (≈ 1 ms at the clamp).
     assert max(dev.values()) <= 2e-4, dev
+
+
+def test_fmi3_model_exchange_agrees_with_fmi2(fmu_path):
+    """The FMI 3.0 FMU's Model Exchange, through FMPy's CVODE, gives the FMI 2.0 FMU's."""
+    fmu3 = fmu_path.replace(".fmu", "-fmi3.fmu")
+    me3 = run(fmu3, "ModelExchange", solver="CVode")
+    me2 = run(fmu_path, "ModelExchange", solver="CVode")
+    assert len(me3) == len(me2)
+    dev = deviation(me3, me2)
+    print(dev)
+    assert max(dev.values()) <= 1e-12, dev
+
+
+def me_instance(md, unzipdir):
+    fmu = FMU2Model(
+        guid=md.guid,
+        unzipDirectory=unzipdir,
+        modelIdentifier=md.modelExchange.modelIdentifier,
+        instanceName="me",
+    )
+    fmu.instantiate(callbacks=recording_callbacks())
+    fmu.setupExperiment(startTime=0.0)
+    fmu.enterInitializationMode()
+    fmu.exitInitializationMode()
+    return fmu
+
+
+def test_directional_derivatives_through_fmpy(md, unzipdir, vrs):
+    """∂der(x)/∂x column by column (what an importer's Newton iteration asks for) equals
+    central differences of fmi2GetDerivatives, and ∂i/∂U the difference of fmi2GetReal."""
+    fmu = me_instance(md, unzipdir)
+    fmu.newDiscreteStates()
+    fmu.enterContinuousTimeMode()
+    fmu.setReal([vrs["U"]], [1.1])
+    nx = md.numberOfContinuousStates
+    x = np.zeros(nx)
+    fmu.getContinuousStates(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), nx)
+    # Charge the cells a little, bend the joints.
+    x[:5] = 2e-4 * np.arange(1, 6)
+    x[5:10] += 0.01 * np.arange(5)
+    nominal = np.zeros(nx)
+    fmu.getNominalsOfContinuousStates(nominal.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), nx)
+    states = [d.variable.derivative.valueReference for d in md.derivatives]
+    ders = [d.variable.valueReference for d in md.derivatives]
+
+    def dx(xs):
+        fmu.setContinuousStates(xs.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), nx)
+        out = np.zeros(nx)
+        fmu.getDerivatives(out.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), nx)
+        return out
+
+    worst = 0.0
+    for j in range(nx):
+        dx(x)
+        exact = np.array(fmu.getDirectionalDerivative(ders, [states[j]], [1.0]))
+        h = 1e-4 * nominal[j]
+        xp, xm = x.copy(), x.copy()
+        xp[j] += h
+        xm[j] -= h
+        fd = (dx(xp) - dx(xm)) / (2 * h)
+        scale = np.max(np.abs(exact)) or 1.0
+        big = np.abs(exact) > 1e-3 * scale
+        if big.any():
+            worst = max(worst, float(np.max(np.abs((fd[big] - exact[big]) / exact[big]))))
+    dx(x)
+    di = fmu.getDirectionalDerivative([vrs["i"]], [vrs["U"]], [1.0])[0]
+    fmu.setReal([vrs["U"]], [1.1 + 1e-6])
+    ip = fmu.getReal([vrs["i"]])[0]
+    fmu.setReal([vrs["U"]], [1.1 - 1e-6])
+    im = fmu.getReal([vrs["i"]])[0]
+    assert di == pytest.approx((ip - im) / 2e-6, rel=1e-6)
+    print("worst", worst)
+    assert worst <= 1e-4
+    fmu.terminate()
+    fmu.freeInstance()
+
+
+def test_misuse_of_model_exchange_is_a_named_error(md, unzipdir):
+    fmu = me_instance(md, unzipdir)
+    nx = md.numberOfContinuousStates
+    x = np.zeros(nx)
+    # In event mode the states cannot be set; nx must be the state count; no crash.
+    with pytest.raises(FMICallException):
+        fmu.setContinuousStates(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), nx)
+    assert "illegal call sequence (state eventMode)" in messages()[-1]
+    fmu.enterContinuousTimeMode()
+    with pytest.raises(FMICallException):
+        fmu.getDerivatives(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), 3)
+    assert "nx = 3, but the model has 22 continuous states" in messages()[-1]
+    x[2] = np.nan
+    with pytest.raises(FMICallException):
+        fmu.setContinuousStates(x.ctypes.data_as(ctypes.POINTER(ctypes.c_double)), nx)
+    assert "state 2 = NaN is not finite" in messages()[-1]
+    # A Co-Simulation function on the Model Exchange instance, through the library.
+    do_step = fmu.dll.fmi2DoStep
+    do_step.argtypes = [ctypes.c_void_p, ctypes.c_double, ctypes.c_double, ctypes.c_int]
+    assert do_step(fmu.component, 0.0, 0.01, 1) == 3  # fmi2Error
+    assert "fmi2DoStep: illegal call sequence (state continuousTimeMode)" in messages()[-1]
+    fmu.enterEventMode()
+    needed, terminate, *_ = fmu.newDiscreteStates()
+    assert not needed and not terminate
+    fmu.terminate()
+    fmu.freeInstance()
