@@ -86,8 +86,22 @@ typedef fmi2Status (*SerializeFMUstate)(fmi2Component, fmi2FMUstate, fmi2Byte *,
 typedef fmi2Status (*DeSerializeFMUstate)(fmi2Component, const fmi2Byte *, size_t,
                                           fmi2FMUstate *);
 typedef const char *(*GetString)(void);
+/* Model Exchange. */
+typedef struct {
+    fmi2Boolean newDiscreteStatesNeeded, terminateSimulation, nominalsOfContinuousStatesChanged,
+        valuesOfContinuousStatesChanged, nextEventTimeDefined;
+    fmi2Real nextEventTime;
+} fmi2EventInfo;
+typedef fmi2Status (*NewDiscreteStates)(fmi2Component, fmi2EventInfo *);
+typedef fmi2Status (*SetTime)(fmi2Component, fmi2Real);
+typedef fmi2Status (*SetStates)(fmi2Component, const fmi2Real *, size_t);
+typedef fmi2Status (*GetVector)(fmi2Component, fmi2Real *, size_t);
+typedef fmi2Status (*CompletedStep)(fmi2Component, fmi2Boolean, fmi2Boolean *, fmi2Boolean *);
+typedef fmi2Status (*GetDirectional)(fmi2Component, const fmi2ValueReference *, size_t,
+                                     const fmi2ValueReference *, size_t, const fmi2Real *,
+                                     fmi2Real *);
 
-/* The 34 functions of FMI 2.0 common + Co-Simulation. */
+/* The 44 functions of FMI 2.0: common, Co-Simulation, Model Exchange. */
 static const char *const FUNCTION_NAMES[] = {
     "fmi2GetTypesPlatform", "fmi2GetVersion", "fmi2SetDebugLogging", "fmi2Instantiate",
     "fmi2FreeInstance", "fmi2SetupExperiment", "fmi2EnterInitializationMode",
@@ -98,7 +112,10 @@ static const char *const FUNCTION_NAMES[] = {
     "fmi2DeSerializeFMUstate", "fmi2GetDirectionalDerivative",
     "fmi2SetRealInputDerivatives", "fmi2GetRealOutputDerivatives", "fmi2DoStep",
     "fmi2CancelStep", "fmi2GetStatus", "fmi2GetRealStatus", "fmi2GetIntegerStatus",
-    "fmi2GetBooleanStatus", "fmi2GetStringStatus",
+    "fmi2GetBooleanStatus", "fmi2GetStringStatus", "fmi2EnterEventMode",
+    "fmi2NewDiscreteStates", "fmi2EnterContinuousTimeMode", "fmi2CompletedIntegratorStep",
+    "fmi2SetTime", "fmi2SetContinuousStates", "fmi2GetDerivatives", "fmi2GetEventIndicators",
+    "fmi2GetContinuousStates", "fmi2GetNominalsOfContinuousStates",
 };
 #define FUNCTION_COUNT (sizeof FUNCTION_NAMES / sizeof FUNCTION_NAMES[0])
 
@@ -117,6 +134,13 @@ static struct {
     SerializedFMUstateSize serialized_size;
     SerializeFMUstate serialize;
     DeSerializeFMUstate deserialize;
+    NewDiscreteStates new_discrete_states;
+    ComponentOnly enter_continuous_time_mode;
+    CompletedStep completed_integrator_step;
+    SetTime set_time;
+    SetStates set_states;
+    GetVector get_states, get_derivatives;
+    GetDirectional get_directional_derivative;
 } fmi;
 
 #if !defined(STOP_TIME) || !defined(STEP_SIZE) || !defined(STEPS) || !defined(TOLERANCE) || \
@@ -211,6 +235,61 @@ static void print_outputs(const char *label, const double *y) {
         printf("%s vr %u = %.17g (0x%016" PRIx64 ")\n", label, output_vrs[j], y[j], bits(y[j]));
 }
 
+/* 3. Model Exchange: the driver integrates the state vector with explicit Euler (ME_STEPS
+ *    steps of ME_H s at U = AMPLITUDE: far below the stiff limit of ~2 us), hashing the
+ *    derivatives at every step; then the outputs and their exact derivatives wrt U. Each
+ *    update is a product and a sum in two statements, so no compiler fuses them. */
+#define ME_NX 22
+#define ME_STEPS 2000
+#define ME_H 5e-7
+static void model_exchange_pass(const char *guid) {
+    fmi2Component c = fmi.instantiate("me", fmi2ModelExchange, guid, NULL, &CALLBACKS, 0, 0);
+    if (!c) {
+        fprintf(stderr, "fmi2_driver: fmi2Instantiate(fmi2ModelExchange) returned NULL\n");
+        exit(1);
+    }
+    CHECK(fmi.setup_experiment(c, 1, TOLERANCE, 0.0, 0, 0.0), "fmi2SetupExperiment");
+    CHECK(fmi.enter_initialization(c), "fmi2EnterInitializationMode");
+    CHECK(fmi.exit_initialization(c), "fmi2ExitInitializationMode");
+    fmi2EventInfo info;
+    CHECK(fmi.new_discrete_states(c, &info), "fmi2NewDiscreteStates");
+    CHECK(fmi.enter_continuous_time_mode(c), "fmi2EnterContinuousTimeMode");
+    double u = AMPLITUDE, x[ME_NX], dx[ME_NX];
+    CHECK(fmi.set_real(c, &input_vr, 1, &u), "fmi2SetReal");
+    CHECK(fmi.get_states(c, x, ME_NX), "fmi2GetContinuousStates");
+    Digest d = {UINT64_C(0xcbf29ce484222325)};
+    for (int k = 0; k < ME_STEPS; k++) {
+        fmi2Boolean enter = 1, terminate = 1;
+        CHECK(fmi.set_time(c, (double)k * ME_H), "fmi2SetTime");
+        CHECK(fmi.set_states(c, x, ME_NX), "fmi2SetContinuousStates");
+        CHECK(fmi.get_derivatives(c, dx, ME_NX), "fmi2GetDerivatives");
+        for (int j = 0; j < ME_NX; j++) {
+            digest_add(&d, dx[j]);
+            double step = ME_H * dx[j];
+            x[j] = x[j] + step;
+        }
+        CHECK(fmi.completed_integrator_step(c, 1, &enter, &terminate),
+              "fmi2CompletedIntegratorStep");
+        if (enter || terminate) fail("fmi2CompletedIntegratorStep flags", fmi2Error);
+    }
+    static double y[MAX_OUTPUTS], dy[MAX_OUTPUTS];
+    CHECK(fmi.set_time(c, (double)ME_STEPS * ME_H), "fmi2SetTime");
+    CHECK(fmi.set_states(c, x, ME_NX), "fmi2SetContinuousStates");
+    CHECK(fmi.get_real(c, output_vrs, output_count, y), "fmi2GetReal");
+    for (size_t j = 0; j < output_count; j++) digest_add(&d, y[j]);
+    double one = 1.0;
+    CHECK(fmi.get_directional_derivative(c, output_vrs, output_count, &input_vr, 1, &one, dy),
+          "fmi2GetDirectionalDerivative");
+    Digest j = {UINT64_C(0xcbf29ce484222325)};
+    for (size_t k = 0; k < output_count; k++) digest_add(&j, dy[k]);
+    printf("model exchange: %d Euler steps of %.17g s, %d states, digest %016" PRIx64 "\n",
+           ME_STEPS, ME_H, ME_NX, d.hash);
+    printf("model exchange: d(outputs)/dU at the end, digest %016" PRIx64 "\n", j.hash);
+    print_outputs("me", y);
+    CHECK(fmi.terminate(c), "fmi2Terminate");
+    fmi.free_instance(c);
+}
+
 #define RESOLVE(field, type, name)                                                         \
     do {                                                                                   \
         fmi.field = (type)symbol(lib, name);                                               \
@@ -269,6 +348,14 @@ int main(int argc, char **argv) {
     RESOLVE(serialized_size, SerializedFMUstateSize, "fmi2SerializedFMUstateSize");
     RESOLVE(serialize, SerializeFMUstate, "fmi2SerializeFMUstate");
     RESOLVE(deserialize, DeSerializeFMUstate, "fmi2DeSerializeFMUstate");
+    RESOLVE(new_discrete_states, NewDiscreteStates, "fmi2NewDiscreteStates");
+    RESOLVE(enter_continuous_time_mode, ComponentOnly, "fmi2EnterContinuousTimeMode");
+    RESOLVE(completed_integrator_step, CompletedStep, "fmi2CompletedIntegratorStep");
+    RESOLVE(set_time, SetTime, "fmi2SetTime");
+    RESOLVE(set_states, SetStates, "fmi2SetContinuousStates");
+    RESOLVE(get_states, GetVector, "fmi2GetContinuousStates");
+    RESOLVE(get_derivatives, GetVector, "fmi2GetDerivatives");
+    RESOLVE(get_directional_derivative, GetDirectional, "fmi2GetDirectionalDerivative");
     printf("fmi2GetVersion: %s, fmi2GetTypesPlatform: %s\n", fmi.get_version(),
            fmi.get_types_platform());
 
@@ -329,6 +416,7 @@ int main(int argc, char **argv) {
     printf("replays bit-identical to the run on and to the uninterrupted run: %s\n",
            identical ? "yes" : "NO");
     free(bytes);
+    model_exchange_pass(guid);
     CHECK(fmi.terminate(a), "fmi2Terminate");
     CHECK(fmi.terminate(b), "fmi2Terminate");
     fmi.free_instance(a);

@@ -80,6 +80,21 @@ typedef fmi3Status (*SerializeFMUState)(fmi3Instance, fmi3FMUState, fmi3Byte *, 
 typedef fmi3Status (*DeserializeFMUState)(fmi3Instance, const fmi3Byte *, size_t,
                                           fmi3FMUState *);
 typedef const char *(*GetString)(void);
+/* Model Exchange. */
+typedef fmi3Instance (*InstantiateModelExchange)(fmi3String, fmi3String, fmi3String,
+                                                 fmi3Boolean, fmi3Boolean,
+                                                 fmi3InstanceEnvironment, fmi3LogMessageCallback);
+typedef fmi3Status (*UpdateDiscreteStates)(fmi3Instance, fmi3Boolean *, fmi3Boolean *,
+                                           fmi3Boolean *, fmi3Boolean *, fmi3Boolean *,
+                                           fmi3Float64 *);
+typedef fmi3Status (*SetTime)(fmi3Instance, fmi3Float64);
+typedef fmi3Status (*SetStates)(fmi3Instance, const fmi3Float64 *, size_t);
+typedef fmi3Status (*GetVector)(fmi3Instance, fmi3Float64 *, size_t);
+typedef fmi3Status (*GetCount)(fmi3Instance, size_t *);
+typedef fmi3Status (*CompletedStep)(fmi3Instance, fmi3Boolean, fmi3Boolean *, fmi3Boolean *);
+typedef fmi3Status (*GetDirectional)(fmi3Instance, const fmi3ValueReference *, size_t,
+                                     const fmi3ValueReference *, size_t, const fmi3Float64 *,
+                                     size_t, fmi3Float64 *, size_t);
 
 /* The 75 functions of fmi3Functions.h. */
 static const char *const FUNCTION_NAMES[] = {
@@ -124,6 +139,15 @@ static struct {
     SerializedFMUStateSize serialized_size;
     SerializeFMUState serialize;
     DeserializeFMUState deserialize;
+    InstantiateModelExchange instantiate_me;
+    UpdateDiscreteStates update_discrete_states;
+    InstanceOnly enter_continuous_time_mode;
+    CompletedStep completed_integrator_step;
+    SetTime set_time;
+    SetStates set_states;
+    GetVector get_states, get_derivatives;
+    GetCount get_state_count;
+    GetDirectional get_directional_derivative;
 } fmi;
 
 #if !defined(STOP_TIME) || !defined(STEP_SIZE) || !defined(STEPS) || !defined(TOLERANCE) || \
@@ -227,6 +251,66 @@ static void print_outputs(const char *label, const double *y) {
         printf("%s vr %u = %.17g (0x%016" PRIx64 ")\n", label, output_vrs[j], y[j], bits(y[j]));
 }
 
+/* 3. Model Exchange, as the FMI 2.0 driver's (the same lines): the driver integrates the
+ *    state vector with explicit Euler, hashing the derivatives at every step; then the
+ *    outputs and their exact derivatives wrt U. */
+#define ME_NX 22
+#define ME_STEPS 2000
+#define ME_H 5e-7
+static void model_exchange_pass(const char *token) {
+    fmi3Instance c = fmi.instantiate_me("me", token, NULL, false, false, NULL, logger);
+    if (!c) {
+        fprintf(stderr, "fmi3_driver: fmi3InstantiateModelExchange returned NULL\n");
+        exit(1);
+    }
+    CHECK(fmi.enter_initialization(c, true, TOLERANCE, 0.0, false, 0.0),
+          "fmi3EnterInitializationMode");
+    CHECK(fmi.exit_initialization(c), "fmi3ExitInitializationMode");
+    fmi3Boolean update, terminate, nominals, values, defined;
+    double next;
+    CHECK(fmi.update_discrete_states(c, &update, &terminate, &nominals, &values, &defined, &next),
+          "fmi3UpdateDiscreteStates");
+    CHECK(fmi.enter_continuous_time_mode(c), "fmi3EnterContinuousTimeMode");
+    size_t nx = 0;
+    CHECK(fmi.get_state_count(c, &nx), "fmi3GetNumberOfContinuousStates");
+    if (nx != ME_NX) fail("fmi3GetNumberOfContinuousStates count", fmi3Error);
+    double u = AMPLITUDE, x[ME_NX], dx[ME_NX];
+    CHECK(fmi.set_float64(c, &input_vr, 1, &u, 1), "fmi3SetFloat64");
+    CHECK(fmi.get_states(c, x, ME_NX), "fmi3GetContinuousStates");
+    Digest d = {UINT64_C(0xcbf29ce484222325)};
+    for (int k = 0; k < ME_STEPS; k++) {
+        fmi3Boolean enter = true, stop = true;
+        CHECK(fmi.set_time(c, (double)k * ME_H), "fmi3SetTime");
+        CHECK(fmi.set_states(c, x, ME_NX), "fmi3SetContinuousStates");
+        CHECK(fmi.get_derivatives(c, dx, ME_NX), "fmi3GetContinuousStateDerivatives");
+        for (int j = 0; j < ME_NX; j++) {
+            digest_add(&d, dx[j]);
+            double step = ME_H * dx[j];
+            x[j] = x[j] + step;
+        }
+        CHECK(fmi.completed_integrator_step(c, true, &enter, &stop),
+              "fmi3CompletedIntegratorStep");
+        if (enter || stop) fail("fmi3CompletedIntegratorStep flags", fmi3Error);
+    }
+    static double y[MAX_OUTPUTS], dy[MAX_OUTPUTS];
+    CHECK(fmi.set_time(c, (double)ME_STEPS * ME_H), "fmi3SetTime");
+    CHECK(fmi.set_states(c, x, ME_NX), "fmi3SetContinuousStates");
+    CHECK(fmi.get_float64(c, output_vrs, output_count, y, output_count), "fmi3GetFloat64");
+    for (size_t j = 0; j < output_count; j++) digest_add(&d, y[j]);
+    double one = 1.0;
+    CHECK(fmi.get_directional_derivative(c, output_vrs, output_count, &input_vr, 1, &one, 1, dy,
+                                         output_count),
+          "fmi3GetDirectionalDerivative");
+    Digest j = {UINT64_C(0xcbf29ce484222325)};
+    for (size_t k = 0; k < output_count; k++) digest_add(&j, dy[k]);
+    printf("model exchange: %d Euler steps of %.17g s, %d states, digest %016" PRIx64 "\n",
+           ME_STEPS, ME_H, ME_NX, d.hash);
+    printf("model exchange: d(outputs)/dU at the end, digest %016" PRIx64 "\n", j.hash);
+    print_outputs("me", y);
+    CHECK(fmi.terminate(c), "fmi3Terminate");
+    fmi.free_instance(c);
+}
+
 #define RESOLVE(field, type, name)                                                         \
     do {                                                                                   \
         fmi.field = (type)symbol(lib, name);                                               \
@@ -284,6 +368,16 @@ int main(int argc, char **argv) {
     RESOLVE(serialized_size, SerializedFMUStateSize, "fmi3SerializedFMUStateSize");
     RESOLVE(serialize, SerializeFMUState, "fmi3SerializeFMUState");
     RESOLVE(deserialize, DeserializeFMUState, "fmi3DeserializeFMUState");
+    RESOLVE(instantiate_me, InstantiateModelExchange, "fmi3InstantiateModelExchange");
+    RESOLVE(update_discrete_states, UpdateDiscreteStates, "fmi3UpdateDiscreteStates");
+    RESOLVE(enter_continuous_time_mode, InstanceOnly, "fmi3EnterContinuousTimeMode");
+    RESOLVE(completed_integrator_step, CompletedStep, "fmi3CompletedIntegratorStep");
+    RESOLVE(set_time, SetTime, "fmi3SetTime");
+    RESOLVE(set_states, SetStates, "fmi3SetContinuousStates");
+    RESOLVE(get_states, GetVector, "fmi3GetContinuousStates");
+    RESOLVE(get_derivatives, GetVector, "fmi3GetContinuousStateDerivatives");
+    RESOLVE(get_state_count, GetCount, "fmi3GetNumberOfContinuousStates");
+    RESOLVE(get_directional_derivative, GetDirectional, "fmi3GetDirectionalDerivative");
     printf("fmi3GetVersion: %s\n", fmi.get_version());
 
     /* 1. The default experiment, 2000 doSteps. */
@@ -345,6 +439,7 @@ int main(int argc, char **argv) {
     printf("replays bit-identical to the run on and to the uninterrupted run: %s\n",
            identical ? "yes" : "NO");
     free(bytes);
+    model_exchange_pass(token);
     CHECK(fmi.terminate(a), "fmi3Terminate");
     CHECK(fmi.terminate(b), "fmi3Terminate");
     fmi.free_instance(a);

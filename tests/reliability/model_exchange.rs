@@ -291,7 +291,7 @@ fn cases() -> Vec<(&'static str, &'static str, Call, fmi2Status, &'static str)> 
         (
             "set_states_in_event_mode",
             "me-event",
-            |f| set_states(f, &vec![0.0; NX]),
+            |f| set_states(f, &[0.0; NX]),
             fmi2Error,
             "fmi2SetContinuousStates: illegal call sequence (state eventMode)",
         ),
