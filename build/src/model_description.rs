@@ -394,7 +394,7 @@ mod tests {
             "<Unknown index=\"{}\" dependencies=\"{}\" dependenciesKind=\"{}\"/>",
             i.vr + 1,
             deps.join(" "),
-            vec!["dependent"; 6].join(" ")
+            ["dependent"; 6].join(" ")
         )));
         let th = variables::by_name("theta_tip").unwrap();
         let deps: Vec<String> = (1..=5).map(|k| index(&format!("theta[{k}]"))).collect();
@@ -402,7 +402,7 @@ mod tests {
             "<Unknown index=\"{}\" dependencies=\"{}\" dependenciesKind=\"{}\"/>",
             th.vr + 1,
             deps.join(" "),
-            vec!["dependent"; 5].join(" ")
+            ["dependent"; 5].join(" ")
         )));
     }
 }

@@ -256,7 +256,7 @@ mod tests {
             "<Output valueReference=\"{}\" dependencies=\"{}\" dependenciesKind=\"{}\"/>",
             vr("i"),
             deps.join(" "),
-            vec!["dependent"; 6].join(" ")
+            ["dependent"; 6].join(" ")
         )));
         assert_eq!(xml.matches("<ContinuousStateDerivative ").count(), 22);
         assert!(xml.contains("<ModelExchange modelIdentifier="));
