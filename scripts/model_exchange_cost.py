@@ -9,6 +9,7 @@ gives the figures.
 """
 
 import ctypes
+import re
 import statistics
 import sys
 import time
@@ -119,7 +120,7 @@ def me_run(exact):
     JACOBIAN["fmu"] = fmu
     STATS.pop("total", None)
     t0 = time.perf_counter()
-    simulate_fmu(d, fmi_type="ModelExchange", solver="CVode", input=table(), output=["i"], fmu_instance=fmu, model_description=md, terminate=True)
+    simulate_fmu(d, fmi_type="ModelExchange", solver="CVode", input=table(), output=["i"], output_interval=0.01, fmu_instance=fmu, model_description=md, terminate=True)
     wall = time.perf_counter() - t0
     add_counters(STATS["solver"])
     return wall, STATS.pop("total")
@@ -127,8 +128,24 @@ def me_run(exact):
 
 def cs_run():
     t0 = time.perf_counter()
-    simulate_fmu(FMU, fmi_type="CoSimulation", input=table(), output=["i"])
-    return time.perf_counter() - t0, {}
+    simulate_fmu(FMU, fmi_type="CoSimulation", input=table(), output=["i"], output_interval=0.01)
+    wall = time.perf_counter() - t0
+    # The FMU's own work, from its logSolver lines (an untimed second run).
+    lines = []
+    simulate_fmu(
+        FMU,
+        fmi_type="CoSimulation",
+        input=table(),
+        output=["i"],
+        output_interval=0.01,
+        debug_logging=True,
+        logger=lambda env, name, status, category, message: lines.append(message.decode()),
+    )
+    total = {}
+    for line in lines:
+        for n, what in re.findall(r"(\d+) (steps|rejected|rhs|Jacobians)", line):
+            total[what] = total.get(what, 0) + int(n)
+    return wall, total
 
 
 for name, f in [
