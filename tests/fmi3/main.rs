@@ -5,4 +5,5 @@ mod arguments;
 mod call_order;
 mod equivalence;
 mod lifecycle;
+mod model_exchange;
 mod state;
