@@ -56,7 +56,8 @@ def test_the_model_description_is_fmi3_co_simulation(md3, md):
     assert cs.canGetAndSetFMUstate and cs.canSerializeFMUstate
     assert cs.canHandleVariableCommunicationStepSize
     assert not cs.hasEventMode
-    assert md3.modelExchange is None and md3.scheduledExecution is None
+    assert md3.modelExchange.modelIdentifier == cs.modelIdentifier  # ME beside CS
+    assert md3.scheduledExecution is None
     with zipfile.ZipFile(FMU3) as z:
         xml = z.read("modelDescription.xml").decode()
     assert "canInterpolateInputs" not in xml
