@@ -1,4 +1,4 @@
-//! TrilayerActuator: an FMI 2.0 / FMI 3.0 Co-Simulation FMU of an ultrathin
+//! TrilayerActuator: an FMI 2.0 / FMI 3.0 Co-Simulation and Model Exchange FMU of an ultrathin
 //! conducting-polymer trilayer actuator (PEDOT / NBR-PEO / PEDOT), after Nguyen et al.,
 //! "Non-linear dynamic modeling of ultrathin conducting polymer actuators including
 //! inertial effects".

@@ -364,7 +364,7 @@ pub fn dependencies(vr: u32) -> Option<&'static [u32]> {
 pub fn interface_hash() -> u128 {
     variables().iter().fold(FNV128_OFFSET, |h, v| {
         let line = format!(
-            "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}\n",
+            "{}|{}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}|{:?}\n",
             v.vr,
             v.name,
             v.ty,
@@ -376,7 +376,9 @@ pub fn interface_hash() -> u128 {
             v.min,
             v.max,
             v.depends_on_inputs,
-            v.display_unit
+            v.display_unit,
+            v.nominal,
+            v.derivative_of
         );
         fnv1a128(h, line.as_bytes())
     })

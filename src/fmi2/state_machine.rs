@@ -93,7 +93,8 @@ impl MachineState {
     }
 }
 
-/// Every FMI 2.0 CS function that takes an instance (plus `fmi2Instantiate`).
+/// Every FMI 2.0 function (Co-Simulation, then Model Exchange) that takes an instance (plus
+/// `fmi2Instantiate`).
 // The rows of the functions that take no instance (GetTypesPlatform, GetVersion,
 // Instantiate) are in the table for completeness; no export checks them.
 #[allow(dead_code)]

@@ -299,7 +299,7 @@ impl Actuator {
     }
 
     /// The full analytic Jacobian ∂f/∂y at (t, y) as a dense matrix (tests and Rust users
-    /// of the crate; the FMU does not export it: `providesDirectionalDerivative="false"`);
+    /// of the crate; the FMU exports its products through `linearize`, src/model/linearization.rs);
     /// `jac` is resized to dim × dim if needed.
     pub fn dense_jacobian(&mut self, t: f64, y: &[f64], jac: &mut nalgebra::DMatrix<f64>) {
         let n = self.n;

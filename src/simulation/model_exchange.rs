@@ -47,7 +47,7 @@ impl Simulation {
             return Err(SimError::Argument(format!(
                 "Model Exchange supports the state vector of the modelDescription only \
                  ({want} states: n = {}, massless = false); n = {}, massless = {} give {have} \
-                 states. Use Co-Simulation for other n",
+                 states. Use Co-Simulation for those",
                 crate::model::Params::default().n,
                 self.params.n,
                 self.params.massless
@@ -217,5 +217,136 @@ fn partial(lin: &Linearization, u: Unknown, k: Known) -> f64 {
         (Unknown::Output(o), Known::Input(w)) => lin.d[(output_row(o), w.index())],
         (Unknown::State(r), Known::State(c)) => f64::from(u8::from(r == c)),
         (Unknown::State(_), Known::Input(_)) => 0.0,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Params, OUTPUT_IDS};
+
+    fn running() -> Simulation {
+        let mut sim = Simulation::new(Params::default(), 1e-6, 0.0).unwrap();
+        sim.set_input(InputVar::U, 1.1);
+        sim.do_step(0.05).unwrap();
+        sim
+    }
+
+    #[test]
+    fn states_and_time_set_where_the_derivatives_are_evaluated() {
+        let mut sim = running();
+        let y = sim.state_vector().to_vec();
+        let f = sim.derivatives().to_vec();
+        // Away and back: the same point gives the same derivatives, bit for bit.
+        let mut z = y.clone();
+        z[0] *= 1.5;
+        sim.set_state_vector(&z).unwrap();
+        assert_ne!(sim.derivatives(), &f[..]);
+        sim.set_state_vector(&y).unwrap();
+        assert_eq!(sim.derivatives(), &f[..]);
+        // The model is autonomous under held inputs: time changes nothing but the clock.
+        sim.set_time(3.0).unwrap();
+        assert_eq!(sim.time(), 3.0);
+        assert_eq!(sim.state_vector(), &y[..]);
+        assert_eq!(sim.derivatives(), &f[..]);
+        // The energy rates are the power balance's terms: dW_in/dt = U·i.
+        let e = y.len() - crate::model::ENERGIES;
+        let i = sim.outputs().i;
+        assert!((f[e] - 1.1 * i).abs() <= 1e-12 * f[e].abs());
+    }
+
+    #[test]
+    fn bad_states_and_times_are_refused_and_change_nothing() {
+        let mut sim = running();
+        let y = sim.state_vector().to_vec();
+        let e = sim.set_state_vector(&y[..3]).unwrap_err().to_string();
+        assert!(
+            e.contains("3 continuous states given, the model has 22"),
+            "{e}"
+        );
+        let mut bad = y.clone();
+        bad[7] = f64::INFINITY;
+        let e = sim.set_state_vector(&bad).unwrap_err().to_string();
+        assert!(e.contains("state 7 = inf is not finite"), "{e}");
+        assert!(sim.set_time(f64::NAN).is_err());
+        assert_eq!(sim.state_vector(), &y[..]);
+    }
+
+    #[test]
+    fn model_exchange_needs_the_default_state_vector() {
+        let mut sim = Simulation::with_start_values();
+        assert!(sim.check_model_exchange().is_ok());
+        sim.params_mut().n = 7;
+        let e = sim.check_model_exchange().unwrap_err().to_string();
+        assert!(e.contains("n = 7") && e.contains("28 states"), "{e}");
+        sim.params_mut().n = 5;
+        sim.params_mut().massless = true;
+        let e = sim.check_model_exchange().unwrap_err().to_string();
+        assert!(e.contains("massless = true"), "{e}");
+    }
+
+    #[test]
+    fn products_are_the_linearization_and_its_transpose() {
+        let mut sim = running();
+        let lin = sim.linearization().unwrap().clone();
+        let dim = lin.a.nrows();
+        let unknowns: Vec<Unknown> = (0..dim)
+            .map(Unknown::Derivative)
+            .chain(OUTPUT_IDS.iter().map(|&o| Unknown::Output(o)))
+            .collect();
+        let knowns: Vec<Known> = (0..dim)
+            .map(Known::State)
+            .chain(InputVar::ALL.map(Known::Input))
+            .collect();
+        let seed: Vec<f64> = (0..knowns.len()).map(|k| 1.0 + k as f64).collect();
+        let mut out = vec![0.0; unknowns.len()];
+        sim.directional_derivative(&unknowns, &knowns, &seed, &mut out)
+            .unwrap();
+        // [A B; C D]·seed, formed here from the matrices.
+        let (sx, su) = seed.split_at(dim);
+        let sx = nalgebra::DVector::from_column_slice(sx);
+        let su = nalgebra::DVector::from_column_slice(su);
+        let want_f = &lin.a * &sx + &lin.b * &su;
+        let want_h = &lin.c * &sx + &lin.d * &su;
+        let want: Vec<f64> = want_f.iter().chain(want_h.iter()).copied().collect();
+        for (k, (a, b)) in out.iter().zip(&want).enumerate() {
+            assert!(
+                (a - b).abs() <= 1e-12 * b.abs().max(1e-300),
+                "{k}: {a} vs {b}"
+            );
+        }
+        // The adjoint with a unit seed is a row.
+        let r = 3;
+        let unit: Vec<f64> = (0..unknowns.len())
+            .map(|k| f64::from(u8::from(k == r)))
+            .collect();
+        let mut row = vec![0.0; knowns.len()];
+        sim.adjoint_derivative(&unknowns, &knowns, &unit, &mut row)
+            .unwrap();
+        for c in 0..dim {
+            assert_eq!(row[c], lin.a[(r, c)]);
+        }
+        assert_eq!(row[dim], lin.b[(r, 0)]);
+        // ∂i/∂U is positive (the line conducts) and equals D's entry.
+        let mut di = [0.0];
+        sim.directional_derivative(
+            &[Unknown::Output(OutputId::I)],
+            &[Known::Input(InputVar::U)],
+            &[1.0],
+            &mut di,
+        )
+        .unwrap();
+        assert!(di[0] > 0.0);
+        // A NaN seed is refused and writes nothing.
+        let mut keep = [7.0];
+        assert!(sim
+            .directional_derivative(
+                &[Unknown::Output(OutputId::I)],
+                &[Known::Input(InputVar::U)],
+                &[f64::NAN],
+                &mut keep
+            )
+            .is_err());
+        assert_eq!(keep, [7.0]);
     }
 }
