@@ -323,8 +323,8 @@ mod tests {
         let mut row = vec![0.0; knowns.len()];
         sim.adjoint_derivative(&unknowns, &knowns, &unit, &mut row)
             .unwrap();
-        for c in 0..dim {
-            assert_eq!(row[c], lin.a[(r, c)]);
+        for (c, x) in row.iter().take(dim).enumerate() {
+            assert_eq!(*x, lin.a[(r, c)]);
         }
         assert_eq!(row[dim], lin.b[(r, 0)]);
         // ∂i/∂U is positive (the line conducts) and equals D's entry.
