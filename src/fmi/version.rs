@@ -53,9 +53,11 @@ pub trait Machine: Copy + Eq + Debug + 'static {
     }
 }
 
-/// One FMI version's interface kind (here: Co-Simulation), as the neutral core needs it.
-/// A Model Exchange interface is a second implementation with its own `Call` enum,
-/// `State` machine and table; the guard, the instance and the envelope stay as they are.
+/// One FMI version, both interface kinds, as the neutral core needs it. Co-Simulation and
+/// Model Exchange share one `Call` enum and one call-order table: each kind has its own
+/// states after initialization, so their rows keep the kinds apart, and the instance's
+/// kind (`Instance::model_exchange`) refuses the other kind's functions in the states
+/// they share.
 pub trait Version: Sized + 'static {
     /// The call-order state.
     type State: Machine;
