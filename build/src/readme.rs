@@ -1,11 +1,11 @@
-//! The README's variable table, generated from `trilayer_fmu::variables` between the
+//! The variable table of docs/variables.md, generated from `trilayer_fmu::variables` between the
 //! markers `<!-- variables:begin -->` and `<!-- variables:end -->`.
 
 use trilayer_fmu::variables::{self, Causality, Start, Variable};
 
 use crate::model_description::fmt_real;
 
-pub const PATH: &str = "README.md";
+pub const PATH: &str = "docs/variables.md";
 pub const BEGIN: &str = "<!-- variables:begin -->";
 pub const END: &str = "<!-- variables:end -->";
 
@@ -15,6 +15,7 @@ fn causality(c: Causality) -> &'static str {
         Causality::Output => "output",
         Causality::Parameter => "parameter",
         Causality::CalculatedParameter => "calculated parameter",
+        Causality::Local => "local",
     }
 }
 

@@ -1,6 +1,11 @@
-//! The FMI 2.0 Co-Simulation call-order state machine (spec 4.2.4, "state machine of
-//! calling sequence from master to slave") as data: one const table of allowed states
-//! per function, and one check.
+//! The FMI 2.0 call-order state machines of Co-Simulation (spec 4.2.4, "state machine of
+//! calling sequence from master to slave") and Model Exchange (spec 3.2.3) as data: one
+//! const table of allowed states per function, and one check. Both share instantiated,
+//! initializationMode, terminated, error and fatal; an ME instance leaves
+//! initializationMode to eventMode, a CS one to stepComplete, so the rows of the
+//! functions of one interface never allow them in the states of the other. In the shared
+//! states the functions of the other interface are refused by the instance's kind
+//! (`Instance::model_exchange`).
 //!
 //! Deviations from the spec's table, both towards importers as they really are
 //! (docs/importers.md, items 1 and 7):
@@ -37,10 +42,14 @@ pub enum MachineState {
     Terminated = 7,
     Error = 8,
     Fatal = 9,
+    /// Model Exchange (spec 3.2.3): after fmi2ExitInitializationMode and fmi2EnterEventMode.
+    EventMode = 10,
+    /// Model Exchange: between fmi2EnterContinuousTimeMode and fmi2EnterEventMode.
+    ContinuousTimeMode = 11,
 }
 
 impl MachineState {
-    pub const ALL: [MachineState; 10] = [
+    pub const ALL: [MachineState; 12] = [
         MachineState::Start,
         MachineState::Instantiated,
         MachineState::InitializationMode,
@@ -51,6 +60,8 @@ impl MachineState {
         MachineState::Terminated,
         MachineState::Error,
         MachineState::Fatal,
+        MachineState::EventMode,
+        MachineState::ContinuousTimeMode,
     ];
 
     const fn bit(self) -> u16 {
@@ -70,6 +81,8 @@ impl MachineState {
             MachineState::Terminated => "terminated",
             MachineState::Error => "error",
             MachineState::Fatal => "fatal",
+            MachineState::EventMode => "eventMode",
+            MachineState::ContinuousTimeMode => "continuousTimeMode",
         }
     }
 
@@ -83,7 +96,8 @@ impl MachineState {
     }
 }
 
-/// Every FMI 2.0 CS function that takes an instance (plus `fmi2Instantiate`).
+/// Every FMI 2.0 function (Co-Simulation, then Model Exchange) that takes an instance (plus
+/// `fmi2Instantiate`).
 // The rows of the functions that take no instance (GetTypesPlatform, GetVersion,
 // Instantiate) are in the table for completeness; no export checks them.
 #[allow(dead_code)]
@@ -123,6 +137,17 @@ pub enum Call {
     GetIntegerStatus,
     GetBooleanStatus,
     GetStringStatus,
+    // Model Exchange (fmi2FunctionTypes.h, "Types for Functions for FMI2 for Model Exchange").
+    EnterEventMode,
+    NewDiscreteStates,
+    EnterContinuousTimeMode,
+    CompletedIntegratorStep,
+    SetTime,
+    SetContinuousStates,
+    GetDerivatives,
+    GetEventIndicators,
+    GetContinuousStates,
+    GetNominalsOfContinuousStates,
 }
 
 use MachineState as S;
@@ -137,29 +162,38 @@ const fn mask(states: &[MachineState]) -> u16 {
     m
 }
 
+/// The Model Exchange states after initialization.
+const ME: u16 = mask(&[S::EventMode, S::ContinuousTimeMode]);
 /// Every state but `start` and `fatal`.
-const ALIVE: u16 = mask(&[
-    S::Instantiated,
-    S::InitializationMode,
-    S::StepComplete,
-    S::StepInProgress,
-    S::StepFailed,
-    S::StepCanceled,
-    S::Terminated,
-    S::Error,
-]);
+const ALIVE: u16 = ME
+    | mask(&[
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepInProgress,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+    ]);
 /// Every state in which the instance exists and is not busy or broken.
-const IDLE: u16 = mask(&[
-    S::Instantiated,
-    S::InitializationMode,
-    S::StepComplete,
-    S::StepFailed,
-    S::StepCanceled,
-    S::Terminated,
-    S::Error,
-]);
+const IDLE: u16 = ME
+    | mask(&[
+        S::Instantiated,
+        S::InitializationMode,
+        S::StepComplete,
+        S::StepFailed,
+        S::StepCanceled,
+        S::Terminated,
+        S::Error,
+    ]);
 const GET: u16 = IDLE;
-const SET: u16 = mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+const SET: u16 = ME | mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+/// The set functions of Co-Simulation only.
+const SET_CS: u16 = mask(&[S::Instantiated, S::InitializationMode, S::StepComplete]);
+/// Where the Model Exchange getters answer (spec 3.2.3, plus initializationMode, where the
+/// initial values are computed on demand as for fmi2GetReal).
+const ME_GET: u16 = ME | mask(&[S::InitializationMode, S::Terminated, S::Error]);
 const STATUS: u16 = mask(&[
     S::StepComplete,
     S::StepInProgress,
@@ -169,7 +203,7 @@ const STATUS: u16 = mask(&[
 
 impl Call {
     /// The number of rows: every function of `FMI2_CS_FUNCTION_NAMES` but fmi2FreeInstance.
-    pub const COUNT: usize = Call::GetStringStatus as usize + 1;
+    pub const COUNT: usize = Call::GetNominalsOfContinuousStates as usize + 1;
 }
 
 const _: () = assert!(
@@ -186,7 +220,7 @@ const ALLOWED: [u16; Call::COUNT] = [
     /* SetupExperiment */ mask(&[S::Instantiated]),
     /* EnterInitializationMode */ mask(&[S::Instantiated]),
     /* ExitInitializationMode */ mask(&[S::InitializationMode]),
-    /* Terminate */ mask(&[S::StepComplete, S::StepFailed]),
+    /* Terminate */ ME | mask(&[S::StepComplete, S::StepFailed]),
     /* Reset */ IDLE,
     /* GetReal */ GET,
     /* GetInteger */ GET,
@@ -203,7 +237,7 @@ const ALLOWED: [u16; Call::COUNT] = [
     /* SerializeFMUstate */ IDLE,
     /* DeSerializeFMUstate */ IDLE,
     /* GetDirectionalDerivative */
-    mask(&[
+    ME | mask(&[
         S::InitializationMode,
         S::StepComplete,
         S::StepFailed,
@@ -211,7 +245,7 @@ const ALLOWED: [u16; Call::COUNT] = [
         S::Terminated,
         S::Error,
     ]),
-    /* SetRealInputDerivatives */ SET,
+    /* SetRealInputDerivatives */ SET_CS,
     /* GetRealOutputDerivatives */
     mask(&[
         S::StepComplete,
@@ -227,6 +261,16 @@ const ALLOWED: [u16; Call::COUNT] = [
     /* GetIntegerStatus */ STATUS,
     /* GetBooleanStatus */ STATUS,
     /* GetStringStatus */ STATUS,
+    /* EnterEventMode */ ME,
+    /* NewDiscreteStates */ mask(&[S::EventMode]),
+    /* EnterContinuousTimeMode */ mask(&[S::EventMode]),
+    /* CompletedIntegratorStep */ mask(&[S::ContinuousTimeMode]),
+    /* SetTime */ ME,
+    /* SetContinuousStates */ mask(&[S::ContinuousTimeMode]),
+    /* GetDerivatives */ ME_GET,
+    /* GetEventIndicators */ ME_GET,
+    /* GetContinuousStates */ ME_GET,
+    /* GetNominalsOfContinuousStates */ ME_GET | mask(&[S::Instantiated]),
 ];
 
 impl Call {
@@ -263,12 +307,21 @@ impl Machine for MachineState {
         MachineState::from_byte(b)
     }
 
+    fn model_exchange(self) -> Option<bool> {
+        match self {
+            S::EventMode | S::ContinuousTimeMode => Some(true),
+            S::StepComplete | S::StepInProgress | S::StepFailed | S::StepCanceled => Some(false),
+            _ => None,
+        }
+    }
+
     /// No state is taken in start, stepInProgress or fatal; the stepping states need an
     /// initialized simulation, the configuring ones must not have one.
     fn saved_initialization(self) -> Option<Option<bool>> {
         match self {
             S::Start | S::StepInProgress | S::Fatal => None,
             S::StepComplete | S::StepFailed | S::StepCanceled | S::Terminated => Some(Some(true)),
+            S::EventMode | S::ContinuousTimeMode => Some(Some(true)),
             S::Instantiated | S::InitializationMode => Some(Some(false)),
             S::Error => Some(None),
         }
@@ -327,6 +380,6 @@ mod tests {
             assert!(check(Call::GetVersion, s).is_ok());
             assert_eq!(MachineState::from_byte(s.to_byte()), Some(s));
         }
-        assert_eq!(MachineState::from_byte(10), None);
+        assert_eq!(MachineState::from_byte(12), None);
     }
 }
