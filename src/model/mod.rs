@@ -10,7 +10,8 @@
 //!   `take_clamp_events() -> ClampEvents` (laws driven beyond their characterized range),
 //!   `dense_jacobian(t, y, &mut DMatrix)`.
 //!
-//! Files: laws.rs (Table 3 laws), electrical.rs (transmission line, §3), mechanics.rs and
+//! Files: laws.rs (Table 3 laws), electrical.rs (transmission line, §3), secant_law.rs
+//! (inverting Q = C_cell(u)·u), electrical_jacobian.rs (the line's Jacobian, shifted LU), mechanics.rs and
 //! mechanics_jacobian.rs (the chain, §5), system.rs (the ODE, outputs, energies),
 //! system_jacobian.rs (analytic Jacobian, structured W solve), mechanics_block.rs (the
 //! chain's block of W, O(n)), linalg.rs (small kernels), trig.rs (sin and cos together).
@@ -21,6 +22,7 @@
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 mod electrical;
+mod electrical_jacobian;
 mod input;
 mod laws;
 mod linalg;
@@ -30,6 +32,7 @@ mod mechanics_jacobian;
 mod outputs;
 mod params;
 pub(crate) mod scale;
+mod secant_law;
 mod system;
 mod system_jacobian;
 mod trig;
