@@ -402,7 +402,9 @@ fn eigenvalues(ns: &[usize]) {
         let mut jac = nalgebra::DMatrix::zeros(1, 1);
         act.dense_jacobian(0.0, &y, &mut jac);
         let eig = |r: std::ops::Range<usize>| {
-            let m = jac.view((r.start, r.start), (r.len(), r.len())).clone_owned();
+            let m = jac
+                .view((r.start, r.start), (r.len(), r.len()))
+                .clone_owned();
             let mut e: Vec<_> = m.complex_eigenvalues().iter().copied().collect();
             e.sort_by(|a, b| b.re.total_cmp(&a.re));
             e
