@@ -14,8 +14,11 @@
 //! A second table breaks the cost of one step down into its calls (RHS, Jacobian,
 //! factorization, solve); `-- costs` prints it alone.
 //!
+//! `rodas4p2` among the arguments runs every row but the rtol 1e-12 references with
+//! Rodas4P2 instead of Rodas4.
+//!
 //! `cargo bench --bench simulation -- work-precision` prints the work-precision table of
-//! Rodas4 on the default experiment (n = 5): error against an rtol = 1e-12 run, sampled
+//! the method on the default experiment (n = 5): error against an rtol = 1e-12 run, sampled
 //! every 0.1 s, relative to each output's range, versus work.
 //!
 //! `cargo bench --bench simulation -- patterns [n ...]` prints, for n = 5 and 50 (or the n
@@ -36,7 +39,7 @@ use std::time::Instant;
 use trilayer_fmu::interface::DEFAULT_EXPERIMENT;
 use trilayer_fmu::model::{Actuator, Input, Outputs, Params};
 use trilayer_fmu::simulation::Simulation;
-use trilayer_fmu::solver::{OdeSystem, Stats};
+use trilayer_fmu::solver::{Method, OdeSystem, Stats};
 use trilayer_fmu::variables::InputVar;
 
 const T_END: f64 = DEFAULT_EXPERIMENT.stop_time;
@@ -58,6 +61,16 @@ enum Mode {
     Sine1kHz,
 }
 
+/// The method under test: `rodas4p2` among the arguments picks Rodas4P2, else Rodas4.
+/// The rtol 1e-12 references are always Rodas4's, so both methods meet the same one.
+fn method() -> Method {
+    if std::env::args().any(|a| a.eq_ignore_ascii_case("rodas4p2")) {
+        Method::Rodas4P2
+    } else {
+        Method::Rodas4
+    }
+}
+
 /// Run the experiment; `sample` is called after every communication step.
 fn run(n: usize, rtol: f64, mode: Mode, mut sample: impl FnMut(f64, &Outputs)) -> Stats {
     let params = Params {
@@ -65,6 +78,9 @@ fn run(n: usize, rtol: f64, mode: Mode, mut sample: impl FnMut(f64, &Outputs)) -
         ..Params::default()
     };
     let mut sim = Simulation::new(params, rtol, 0.0).expect("default parameters are valid");
+    if rtol > 1e-12 {
+        sim.set_method(method()).expect("valid");
+    }
     match mode {
         Mode::Comm(h) => {
             let steps = (T_END / h).round() as usize;
@@ -187,7 +203,10 @@ fn work_precision() {
             hi[k] = hi[k].max(r[k]);
         }
     }
-    println!("Rodas4 work-precision, n = 5, default experiment sampled every 0.1 s;");
+    println!(
+        "{:?} work-precision, n = 5, default experiment sampled every 0.1 s;",
+        method()
+    );
     println!("error = max over samples and outputs of |x − x_ref| / range(x_ref), ref rtol 1e-12");
     println!("| rtol | error (worst output) | error(i) | error(θ_tip) | steps | rejected | RHS | LU | wall ms |");
     println!("|---|---|---|---|---|---|---|---|---|");

@@ -148,6 +148,17 @@ impl Simulation {
         &self.params
     }
 
+    /// Run the integrator with `method` from the next step on (benchmarks compare methods
+    /// with it; the FMU runs the default, and an FMU state does not record the choice).
+    /// Builds the numerics if needed.
+    pub fn set_method(&mut self, method: crate::solver::Method) -> Result<(), SimError> {
+        self.prepare()?;
+        if let Some(n) = self.numerics.as_mut() {
+            n.solver_mut().set_method(method);
+        }
+        Ok(())
+    }
+
     /// The parameters, for changing them: drops the numerics, so the next getter or
     /// [`Simulation::initialize`] rebuilds (and validates) them. Whether a parameter may
     /// change in the importer's current state is the FMI layer's rule.

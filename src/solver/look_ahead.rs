@@ -1,12 +1,12 @@
 //! The continuous extension of a Rodas4 step, and the look-ahead it allows: stepping past a
 //! communication point and reporting the state there from the step's dense output.
 //!
-//! Dense output of Hairer & Wanner's RODAS (rodas.f, CONTRO; the same coefficients in
-//! ROCOE, METH = 1), for the step from `(t0, y0)` to `(t0 + h, y1)` with stages k_1..k_5:
+//! Dense output of the RODAS shape (rodas.f, CONTRO; the weights per method in tableau.rs),
+//! for the step from `(t0, y0)` to `(t0 + h, y1)` with stages k_1..k_5:
 //!
 //! ```text
 //!   y(t0 + θh) = (1 − θ) y0 + θ (y1 + (1 − θ)(d_1 + θ d_2)),   θ ∈ [0, 1],
-//!   d_1 = Σ_j D2j k_j,   d_2 = Σ_j D3j k_j   (j = 1..5)
+//!   d_1 = Σ_j h1_j k_j,   d_2 = Σ_j h2_j k_j   (j = 1..5)
 //! ```
 //!
 //! It is exact at both ends (θ = 0 gives y0, θ = 1 gives y1) and of order 3 in between: its
@@ -37,17 +37,6 @@ use super::{OdeSystem, SolverError};
 
 /// Safety factor on the step size the extension's error check allows.
 const DENSE_SAFETY: f64 = 0.8;
-
-const D21: f64 = 0.101_262_350_834_458_6e2;
-const D22: f64 = -0.748_799_587_761_016_7e1;
-const D23: f64 = -0.348_009_186_155_574_7e2;
-const D24: f64 = -0.799_277_170_756_882_3e1;
-const D25: f64 = 0.102_513_772_329_566_2e1;
-const D31: f64 = -0.676_280_339_280_125_3;
-const D32: f64 = 0.608_771_465_168_001_5e1;
-const D33: f64 = 0.164_308_432_089_247_8e2;
-const D34: f64 = 0.247_672_251_141_838_6e2;
-const D35: f64 = -0.659_438_912_571_687_2e1;
 
 /// The last accepted step's continuous extension, and whether the integrator is ahead of
 /// its output point (`t_out` inside that step, `y_out` the state there).
@@ -84,13 +73,14 @@ impl Continuation {
 
     /// The coefficients d_1, d_2 of the step just taken from the stages `k`; `y0` must
     /// already hold the state at the step start.
-    pub fn record(&mut self, t0: f64, h: f64, k: &[Vec<f64>; 6]) {
+    pub fn record(&mut self, t0: f64, h: f64, k: &[Vec<f64>; 6], dense: &[[f64; 5]; 2]) {
+        let [[d21, d22, d23, d24, d25], [d31, d32, d33, d34, d35]] = *dense;
         let n = self.d1.len();
         let (k1, k2, k3, k4, k5) = (&k[0][..n], &k[1][..n], &k[2][..n], &k[3][..n], &k[4][..n]);
         let (d1, d2) = (&mut self.d1[..n], &mut self.d2[..n]);
         for i in 0..n {
-            d1[i] = D21 * k1[i] + D22 * k2[i] + D23 * k3[i] + D24 * k4[i] + D25 * k5[i];
-            d2[i] = D31 * k1[i] + D32 * k2[i] + D33 * k3[i] + D34 * k4[i] + D35 * k5[i];
+            d1[i] = d21 * k1[i] + d22 * k2[i] + d23 * k3[i] + d24 * k4[i] + d25 * k5[i];
+            d2[i] = d31 * k1[i] + d32 * k2[i] + d33 * k3[i] + d34 * k4[i] + d35 * k5[i];
         }
         self.t0 = t0;
         self.h = h;

@@ -18,42 +18,8 @@
 use super::look_ahead::Continuation;
 use super::roots::{fourth_root, nth_root};
 use super::state::{IntegratorState, FLAG_HISTORY, FLAG_JUMP, FLAG_NEED_INIT, FLAG_REJECTED};
+use super::tableau::{Method, Tableau};
 use super::{OdeSystem, SolverError, Stats, Tolerances};
-
-// Hairer–Wanner RODAS coefficients (rodas.f, ROCOE, METH = 1), in the W-transformed form.
-const GAMMA: f64 = 0.25;
-const ALPHA2: f64 = 0.386;
-const ALPHA3: f64 = 0.21;
-const ALPHA4: f64 = 0.63;
-const D1: f64 = 0.25;
-const D2: f64 = -0.1043;
-const D3: f64 = 0.1035;
-const D4: f64 = -0.362_000_000_000_002_3e-1;
-const A21: f64 = 0.1544e1;
-const A31: f64 = 0.946_678_528_081_582_6;
-const A32: f64 = 0.255_701_169_898_328_4;
-const A41: f64 = 0.331_482_518_706_852_1e1;
-const A42: f64 = 0.289_612_401_597_220_1e1;
-const A43: f64 = 0.998_641_913_997_781_7;
-const A51: f64 = 0.122_122_450_922_664_1e1;
-const A52: f64 = 0.601_913_448_128_862_9e1;
-const A53: f64 = 0.125_370_833_293_208_7e2;
-const A54: f64 = -0.687_886_036_105_895;
-const C21: f64 = -0.56688e1;
-const C31: f64 = -0.243_009_335_683_387_5e1;
-const C32: f64 = -0.206_359_915_709_191_5;
-const C41: f64 = -0.107_352_905_815_137_5;
-const C42: f64 = -0.959_456_225_102_335_5e1;
-const C43: f64 = -0.204_702_861_480_961_6e2;
-const C51: f64 = 0.749_644_331_396_764_7e1;
-const C52: f64 = -0.102_468_043_146_435_2e2;
-const C53: f64 = -0.339_999_035_281_990_5e2;
-const C54: f64 = 0.117_089_089_320_616e2;
-const C61: f64 = 0.808_324_679_592_152_2e1;
-const C62: f64 = -0.798_113_298_806_489_3e1;
-const C63: f64 = -0.315_215_943_287_437_1e2;
-const C64: f64 = 0.163_193_054_312_313_6e2;
-const C65: f64 = -0.605_881_823_883_405_4e1;
 
 /// Safety factor of the step-size controller (RADAU5: 0.9). 0.8 keeps the global error
 /// below rtol at every rtol of the work-precision table (docs/solver.md, "Tuning").
@@ -117,6 +83,8 @@ enum Failure {
 #[derive(Clone, Debug)]
 pub struct Rodas4 {
     dim: usize,
+    /// The coefficients (tableau.rs): Rodas4 unless `set_method` chose another.
+    tab: &'static Tableau,
     pub(super) tol: Tolerances,
     pub(super) t: f64,
     pub(super) y: Vec<f64>,
@@ -141,6 +109,7 @@ impl Rodas4 {
         let v = || vec![0.0; dim];
         let mut s = Rodas4 {
             dim,
+            tab: Method::default().tableau(),
             tol: Tolerances {
                 rtol: 1e-6,
                 atol: v(),
@@ -159,6 +128,17 @@ impl Rodas4 {
         };
         s.set_tolerances(tol);
         s
+    }
+
+    /// Run the tableau of `method` from the next step on (benchmarks and tests compare
+    /// methods with it; an FMU state does not record it).
+    pub fn set_method(&mut self, method: Method) {
+        self.tab = method.tableau();
+    }
+
+    /// The tableau in use.
+    pub fn tableau(&self) -> &'static Tableau {
+        self.tab
     }
 
     /// Cold start at `(t0, y0)`: controller memory cleared, next step size estimated.
@@ -585,7 +565,7 @@ impl Rodas4 {
     fn take_new_state(&mut self, h: f64) {
         std::mem::swap(&mut self.cont.y0, &mut self.y);
         std::mem::swap(&mut self.y, &mut self.y_new);
-        self.cont.record(self.t, h, &self.k);
+        self.cont.record(self.t, h, &self.k, &self.tab.dense);
     }
 
     /// Compute the six stages for step `h` from (t, y) into `y_new`; return the weighted
@@ -597,7 +577,8 @@ impl Rodas4 {
         t_end: f64,
         fact_c: &mut f64,
     ) -> Result<f64, Failure> {
-        let c = 1.0 / (GAMMA * h);
+        let tab = self.tab;
+        let c = 1.0 / (tab.gamma * h);
         if c.to_bits() != fact_c.to_bits() {
             self.stats.lu_decomps += 1;
             if !sys.factorize(c) {
@@ -616,11 +597,11 @@ impl Rodas4 {
         let (k1, k2, k3) = (&mut k1[..n], &mut k2[..n], &mut k3[..n]);
         let (k4, k5, k6) = (&mut k4[..n], &mut k5[..n], &mut k6[..n]);
         let (y_new, atol) = (&mut self.y_new[..n], &self.tol.atol[..n]);
-        let (c21, c31, c32) = (C21 / h, C31 / h, C32 / h);
-        let (c41, c42, c43) = (C41 / h, C42 / h, C43 / h);
-        let (c51, c52, c53, c54) = (C51 / h, C52 / h, C53 / h, C54 / h);
-        let (c61, c62, c63, c64, c65) = (C61 / h, C62 / h, C63 / h, C64 / h, C65 / h);
-        let (hd1, hd2, hd3, hd4) = (h * D1, h * D2, h * D3, h * D4);
+        let [a21, a31, a32, a41, a42, a43, a51, a52, a53, a54] = tab.a;
+        let [c21, c31, c32, c41, c42, c43, c51, c52, c53, c54, c61, c62, c63, c64, c65] =
+            tab.c.map(|v| v / h);
+        let [hd1, hd2, hd3, hd4] = tab.d.map(|v| h * v);
+        let [alpha2, alpha3, alpha4] = tab.alpha;
 
         // Stage 1.
         for i in 0..n {
@@ -629,34 +610,34 @@ impl Rodas4 {
         sys.solve(k1);
         // Stage 2.
         for i in 0..n {
-            ys[i] = y[i] + A21 * k1[i];
+            ys[i] = y[i] + a21 * k1[i];
         }
-        sys.rhs(stage_time(ALPHA2), ys, fs);
+        sys.rhs(stage_time(alpha2), ys, fs);
         for i in 0..n {
             k2[i] = fs[i] + hd2 * dfdt[i] + c21 * k1[i];
         }
         sys.solve(k2);
         // Stage 3.
         for i in 0..n {
-            ys[i] = y[i] + A31 * k1[i] + A32 * k2[i];
+            ys[i] = y[i] + a31 * k1[i] + a32 * k2[i];
         }
-        sys.rhs(stage_time(ALPHA3), ys, fs);
+        sys.rhs(stage_time(alpha3), ys, fs);
         for i in 0..n {
             k3[i] = fs[i] + hd3 * dfdt[i] + c31 * k1[i] + c32 * k2[i];
         }
         sys.solve(k3);
         // Stage 4.
         for i in 0..n {
-            ys[i] = y[i] + A41 * k1[i] + A42 * k2[i] + A43 * k3[i];
+            ys[i] = y[i] + a41 * k1[i] + a42 * k2[i] + a43 * k3[i];
         }
-        sys.rhs(stage_time(ALPHA4), ys, fs);
+        sys.rhs(stage_time(alpha4), ys, fs);
         for i in 0..n {
             k4[i] = fs[i] + hd4 * dfdt[i] + c41 * k1[i] + c42 * k2[i] + c43 * k3[i];
         }
         sys.solve(k4);
         // Stage 5 (α = 1, γ_5 = 0).
         for i in 0..n {
-            ys[i] = y[i] + A51 * k1[i] + A52 * k2[i] + A53 * k3[i] + A54 * k4[i];
+            ys[i] = y[i] + a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i];
         }
         sys.rhs(stage_time(1.0), ys, fs);
         for i in 0..n {
