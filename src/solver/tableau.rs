@@ -159,6 +159,7 @@ impl Method {
 }
 
 #[cfg(test)]
+#[allow(clippy::needless_range_loop)] // index loops mirror the matrix formulas
 mod tests {
     use super::*;
 
