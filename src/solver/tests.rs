@@ -5,7 +5,7 @@
 
 use nalgebra::DMatrix;
 
-use super::{DenseSystem, OdeSystem, Rodas4, Stats, Tolerances};
+use super::{DenseSystem, Method, OdeSystem, Rodas4, Stats, Tolerances};
 
 fn tol(rtol: f64, atol: f64, dim: usize) -> Tolerances {
     Tolerances {
@@ -44,9 +44,12 @@ fn prothero_robinson(lambda: f64) -> impl OdeSystem {
     )
 }
 
-fn fixed_step_error(lambda: f64, steps: usize) -> f64 {
+const METHODS: [Method; 2] = [Method::Rodas4, Method::Rodas4P2];
+
+fn fixed_step_error(method: Method, lambda: f64, steps: usize) -> f64 {
     let mut sys = prothero_robinson(lambda);
     let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
+    s.set_method(method);
     s.reset(0.0, &[0.0]);
     let h = 1.0 / steps as f64;
     for _ in 0..steps {
@@ -58,16 +61,43 @@ fn fixed_step_error(lambda: f64, steps: usize) -> f64 {
 #[test]
 fn global_error_is_fourth_order_at_fixed_steps() {
     // error(h) / error(h/2) → 2⁴ = 16 for a 4th-order method.
-    let e: Vec<f64> = [10, 20, 40, 80]
-        .iter()
-        .map(|&m| fixed_step_error(-1.0, m))
-        .collect();
-    for w in e.windows(2) {
-        let order = (w[0] / w[1]).log2();
-        assert!(
-            (3.8..4.3).contains(&order),
-            "observed order {order}, errors {e:?}"
-        );
+    for method in METHODS {
+        let e: Vec<f64> = [10, 20, 40, 80]
+            .iter()
+            .map(|&m| fixed_step_error(method, -1.0, m))
+            .collect();
+        for w in e.windows(2) {
+            let order = (w[0] / w[1]).log2();
+            assert!(
+                (3.8..4.3).contains(&order),
+                "{method:?}: observed order {order}, errors {e:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn rodas4p2_keeps_its_order_on_stiff_prothero_robinson_where_rodas4_loses_it() {
+    // Fixed steps h = 1/10 … 1/160 over [0, 1], |λ|h ≥ 60: Rodas4's order drops to ~1 (its
+    // coefficients do not satisfy the Prothero–Robinson conditions), Rodas4P2 keeps ~3
+    // (Steinebach's design; measured 2.93–3.04).
+    for lambda in [-1e4, -1e6] {
+        let orders = |method: Method| -> Vec<f64> {
+            let e: Vec<f64> = [10, 20, 40, 80, 160]
+                .iter()
+                .map(|&m| fixed_step_error(method, lambda, m))
+                .collect();
+            e.windows(2).map(|w| (w[0] / w[1]).log2()).collect()
+        };
+        for o in orders(Method::Rodas4) {
+            assert!(o < 1.5, "Rodas4 at λ = {lambda:e}: order {o}");
+        }
+        for o in orders(Method::Rodas4P2) {
+            assert!(
+                (2.7..3.3).contains(&o),
+                "Rodas4P2 at λ = {lambda:e}: order {o}"
+            );
+        }
     }
 }
 
@@ -99,13 +129,16 @@ fn stiff_limit_is_damped_l_stability() {
         |_t: f64, y: &[f64], f: &mut [f64]| f[0] = -1e8 * y[0],
         |_t: f64, _y: &[f64], j: &mut DMatrix<f64>| j[(0, 0)] = -1e8,
     );
-    let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
-    s.reset(0.0, &[1.0]);
-    s.step_fixed(&mut sys, 1.0).unwrap();
-    assert!(s.y()[0].abs() < 1e-6, "R(-1e8) = {}", s.y()[0]);
-    // And the stiff Prothero–Robinson problem stays accurate at steps far above 1/|λ|.
-    let e = fixed_step_error(-1e6, 20);
-    assert!(e < 1e-9, "stiff Prothero–Robinson error {e}");
+    for method in METHODS {
+        let mut s = Rodas4::new(1, tol(1e-6, 1e-6, 1));
+        s.set_method(method);
+        s.reset(0.0, &[1.0]);
+        s.step_fixed(&mut sys, 1.0).unwrap();
+        assert!(s.y()[0].abs() < 1e-6, "{method:?}: R(-1e8) = {}", s.y()[0]);
+        // And the stiff Prothero–Robinson problem stays accurate at steps far above 1/|λ|.
+        let e = fixed_step_error(method, -1e6, 20);
+        assert!(e < 1e-9, "{method:?}: stiff Prothero–Robinson error {e}");
+    }
 }
 
 #[test]

@@ -39,7 +39,7 @@ fn range(x: &[f64]) -> f64 {
 
 impl Reference {
     fn new() -> Reference {
-        let r = runs::rodas4(1e-12, Pattern::GridLand);
+        let r = runs::rodas4(Method::Rodas4, 1e-12, Pattern::GridLand);
         let actuator = Actuator::new(Params::default()).expect("valid");
         Reference {
             end: r.end,
@@ -158,13 +158,14 @@ fn main() {
     );
     for pattern in [Pattern::HalfPeriods, Pattern::GridLand, Pattern::GridInterp] {
         for method in Method::ALL {
-            if method == Method::Rodas4 && pattern == Pattern::GridInterp {
+            if matches!(method, Method::Rodas4 | Method::Rodas4P2) && pattern == Pattern::GridInterp
+            {
                 continue; // the FMU's grid run already steps past the points
             }
             for &e in &exponents {
                 let rtol = 10f64.powi(-e);
                 let result = measure(min_runs, || match method {
-                    Method::Rodas4 => Ok(runs::rodas4(rtol, pattern)),
+                    Method::Rodas4 | Method::Rodas4P2 => Ok(runs::rodas4(method, rtol, pattern)),
                     _ => runs::diffsol(method, rtol, pattern),
                 });
                 let (wall, cpu, run) = match result {

@@ -29,14 +29,16 @@ pub fn square(t: f64) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Method {
     Rodas4,
+    Rodas4P2,
     Bdf,
     TrBdf2,
     Esdirk34,
 }
 
 impl Method {
-    pub const ALL: [Method; 4] = [
+    pub const ALL: [Method; 5] = [
         Method::Rodas4,
+        Method::Rodas4P2,
         Method::Bdf,
         Method::TrBdf2,
         Method::Esdirk34,
@@ -44,6 +46,7 @@ impl Method {
     pub fn name(self) -> &'static str {
         match self {
             Method::Rodas4 => "Rodas4 (this crate)",
+            Method::Rodas4P2 => "Rodas4P2 (this crate)",
             Method::Bdf => "diffsol BDF",
             Method::TrBdf2 => "diffsol TR-BDF2",
             Method::Esdirk34 => "diffsol ESDIRK34",
@@ -52,6 +55,7 @@ impl Method {
     pub fn key(self) -> &'static str {
         match self {
             Method::Rodas4 => "rodas4",
+            Method::Rodas4P2 => "rodas4p2",
             Method::Bdf => "bdf",
             Method::TrBdf2 => "tr_bdf2",
             Method::Esdirk34 => "esdirk34",
@@ -115,9 +119,14 @@ fn params() -> Params {
     }
 }
 
-/// The FMU's integrator, through the safe core the FMU wraps.
-pub fn rodas4(rtol: f64, pattern: Pattern) -> Run {
+/// The FMU's integrator, through the safe core the FMU wraps, with the tableau of `method`
+/// (`Method::Rodas4` or `Method::Rodas4P2`).
+pub fn rodas4(method: Method, rtol: f64, pattern: Pattern) -> Run {
     let mut sim = Simulation::new(params(), rtol, 0.0).expect("default parameters are valid");
+    if method == Method::Rodas4P2 {
+        sim.set_method(trilayer_fmu::solver::Method::Rodas4P2)
+            .expect("valid");
+    }
     let mut run = Run::default();
     if pattern.is_grid() {
         for k in 0..SEGMENTS * POINTS_PER_SEGMENT {
@@ -196,7 +205,9 @@ pub fn diffsol(method: Method, rtol: f64, pattern: Pattern) -> Result<Run, Strin
                 pattern,
                 &mut run,
             ),
-            Method::Rodas4 => unreachable!("Rodas4 runs through `rodas4`"),
+            Method::Rodas4 | Method::Rodas4P2 => {
+                unreachable!("this crate's methods run through `rodas4`")
+            }
         };
         y = seg.map_err(|e| format!("{} at rtol {rtol:e}, segment {s}: {e}", method.name()))?;
     }
