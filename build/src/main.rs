@@ -22,7 +22,7 @@ commands:
                     libraries; for darwin64 slices, install name, minimum macOS, signature)
   codegen [--check] write (or check) the generated files: modelDescription.xml, the
                     README's variable table, examples/trilayer_sweep/default_experiment.json
-  bench             cargo bench --bench simulation and the Python benchmarks
+  bench             cargo bench --bench simulation and the Python benchmarks; ratios to diffsol and scipy BDF
   venv              make .venv with every pinned lock of requirements/ (what `test` needs)
   install-tools     as root: what `test` installs with apt-get when it is missing (the
                     cross toolchains of scripts/install-cross.sh, chromium, libtbb12)";

@@ -11,6 +11,10 @@
 //! - `err grid`: max over the 2000 communication points of |θ_tip − ref| and |i − ref|, each
 //!   relative to the reference's range (the grid patterns only).
 //!
+//! `ratios` times, in one process, this crate's Rodas4 and each diffsol method at rtol 1e-6
+//! on the 4 do_steps (one integration per half period) and prints `fmu_ms`, the fastest
+//! diffsol method's `diffsol_best_ms` and their ratio, for `cargo fmu bench`.
+//!
 //! `reference-check` compares the reference with diffsol's BDF and ESDIRK34 at rtol 1e-12.
 //! `quick` runs rtol 1e-4, 1e-6, 1e-8 with fewer repetitions. `csv PATH` writes the rows as
 //! CSV (`docs/figures/work-precision.csv`, drawn by `benches/diffsol/plot.py`).
@@ -115,8 +119,35 @@ fn measure(
     Ok((median(wall), median(cpu), run))
 }
 
+/// `ratios` (module doc).
+fn ratios() {
+    let pattern = Pattern::HalfPeriods;
+    let (fmu, _, _) = measure(7, || Ok(runs::rodas4(Method::Rodas4, 1e-6, pattern))).expect("runs");
+    let mut best: Option<(f64, Method)> = None;
+    for method in [Method::Bdf, Method::TrBdf2, Method::Esdirk34] {
+        match measure(7, || runs::diffsol(method, 1e-6, pattern)) {
+            Ok((wall, _, _)) => {
+                println!("diffsol_ms {:.3} {}", wall * 1e3, method.key());
+                if best.is_none_or(|(b, _)| wall < b) {
+                    best = Some((wall, method));
+                }
+            }
+            Err(e) => println!("diffsol {} failed: {e}", method.key()),
+        }
+    }
+    println!("fmu_ms {:.3}", fmu * 1e3);
+    if let Some((wall, method)) = best {
+        println!("diffsol_best_ms {:.3} {}", wall * 1e3, method.key());
+        println!("ratio_diffsol_best_over_fmu {:.2}", wall / fmu);
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if args.iter().any(|a| a == "ratios") {
+        ratios();
+        return;
+    }
     let quick = args.iter().any(|a| a == "quick");
     let csv_path = args
         .iter()

@@ -112,7 +112,8 @@ pub fn demo() -> Result<()> {
         .arg(&out))
 }
 
-/// `cargo fmu bench`: the Rust benchmark of the solver helper and any Python benchmarks.
+/// `cargo fmu bench`: the Rust benchmarks, the sweep benchmark, and this FMU's time against
+/// diffsol's best method and scipy's BDF as ratios (`ratios`).
 pub fn bench() -> Result<()> {
     let root = repo_root();
     for bench in ["simulation", "long_run"] {
@@ -125,5 +126,67 @@ pub fn bench() -> Result<()> {
     run(venv::python()
         .args(["-m", "trilayer_sweep", "bench"])
         .current_dir(root.join("examples"))
-        .env("TRILAYER_FMU", &fmu))
+        .env("TRILAYER_FMU", &fmu))?;
+    ratios()
+}
+
+/// The stdout of `c`, which must exit with status 0.
+fn stdout_of(c: &mut std::process::Command) -> Result<String> {
+    let what = crate::process::describe(c);
+    let out = c.output().map_err(|e| crate::Error::Command {
+        what: what.clone(),
+        detail: e.to_string(),
+    })?;
+    if !out.status.success() {
+        return Err(crate::Error::Command {
+            what,
+            detail: String::from_utf8_lossy(&out.stderr).into_owned(),
+        });
+    }
+    Ok(String::from_utf8_lossy(&out.stdout).into_owned())
+}
+
+/// The number after `key` on the first line that starts with it.
+fn field(text: &str, key: &str) -> Option<f64> {
+    text.lines()
+        .find_map(|l| l.strip_prefix(key)?.split_whitespace().next()?.parse().ok())
+}
+
+/// This FMU's integrator against diffsol's fastest method (benches/diffsol, `ratios`: the
+/// same model, Jacobian and tolerances in one process) and against scipy's BDF on the
+/// tests' independent reference model (benches/scipy_reference.py), the default experiment
+/// as 4 do_steps at rtol 1e-6, one after the other on this machine.
+fn ratios() -> Result<()> {
+    let root = repo_root();
+    banner("ratios: this FMU against diffsol's best method and scipy BDF (default experiment, rtol 1e-6)");
+    let diffsol = stdout_of(cargo().args([
+        "run",
+        "--release",
+        "--manifest-path",
+        "benches/diffsol/Cargo.toml",
+        "--",
+        "ratios",
+    ]))?;
+    venv::ensure_for(venv::FOR_TEST)?;
+    let scipy = stdout_of(venv::python().arg(root.join("benches/scipy_reference.py")))?;
+    let missing = |what: &str| crate::Error::Check(format!("no `{what}` in the benchmark output"));
+    let fmu = field(&diffsol, "fmu_ms").ok_or_else(|| missing("fmu_ms"))?;
+    let best = field(&diffsol, "diffsol_best_ms").ok_or_else(|| missing("diffsol_best_ms"))?;
+    let best_name = diffsol
+        .lines()
+        .find_map(|l| l.strip_prefix("diffsol_best_ms")?.split_whitespace().nth(1))
+        .unwrap_or("?");
+    let bdf = field(&scipy, "scipy_bdf_ms").ok_or_else(|| missing("scipy_bdf_ms"))?;
+    println!("| integrator | median wall ms | ratio to this FMU |");
+    println!("|---|---|---|");
+    println!("| this FMU (Rodas4) | {fmu:.2} | 1 |");
+    println!(
+        "| diffsol {best_name} (fastest of BDF, TR-BDF2, ESDIRK34) | {best:.2} | {:.1} |",
+        best / fmu
+    );
+    println!(
+        "| scipy BDF, reference model of tests/reference | {bdf:.0} | {:.0} |",
+        bdf / fmu
+    );
+    Ok(())
 }
