@@ -21,7 +21,7 @@ pub struct Line {
     /// The secant law's inversion (secant_law.rs).
     pub(super) secant: SecantLaw,
     // --- state of the last `eval` ---
-    /// Cell voltages u_i, du_i/dQ_i, d²u_i/dQ_i².
+    /// Cell voltages u_i, du_i/dQ_i, d²u_i/dQ_i² (the last by `prepare_jacobian`).
     pub u: Vec<f64>,
     pub du_dq: Vec<f64>,
     pub d2u_dq2: Vec<f64>,
@@ -113,8 +113,8 @@ impl Line {
         self.secant.kink_fraction(q0, q1)
     }
 
-    /// The cell voltage at charge `q`, and du/dQ, d²u/dQ² (`SecantLaw::cell_voltage`).
-    #[inline]
+    /// The cell voltage at charge `q`, and du/dQ, d²u/dQ² (unit tests).
+    #[cfg(test)]
     pub fn cell_voltage(&self, laws: &Laws, q: f64) -> (f64, f64, f64) {
         self.secant.cell_voltage(laws, q)
     }
@@ -133,12 +133,12 @@ impl Line {
         self.u_in = u_in;
         let q = &q[..n];
         for i in 0..n {
-            let (u, du, d2u) = self.cell_voltage(laws, q[i]);
+            let (u, du) = self.secant.voltage(laws, q[i]);
             let lv = laws.at_cell(u);
             // R_rail,i = d_i/(h_P b)·(1/σ_top + 1/σ_bot), both electrodes in series:
             // G = geom σ_t σ_b/(σ_t + σ_b), one division instead of three.
             let (st, sb) = (lv.sigma_top, lv.sigma_bot);
-            (self.u[i], self.du_dq[i], self.d2u_dq2[i]) = (u, du, d2u);
+            (self.u[i], self.du_dq[i]) = (u, du);
             self.lv[i] = lv;
             self.g_rail[i] = self.rail_geom[i] * (st * sb) / (st + sb);
         }

@@ -44,6 +44,7 @@ impl Line {
             let lv = &mut self.lv[m];
             let (dst, dsb, d2ep) = laws.cell_jacobian(self.u[m]);
             (lv.dsigma_top, lv.dsigma_bot, lv.d2e_p) = (dst, dsb, d2ep);
+            self.d2u_dq2[m] = self.secant.curvature(laws, self.u[m], self.du_dq[m]);
             // G = geom σ_t σ_b/(σ_t + σ_b): G' = geom (σ_t' σ_b² + σ_b' σ_t²)/(σ_t + σ_b)².
             let (st, sb) = (lv.sigma_top, lv.sigma_bot);
             let sum = st + sb;

@@ -95,6 +95,12 @@ impl ClampedPoly {
         )
     }
 
+    /// Value and first derivative at `a` (no clamping): `raw` without p''.
+    #[inline]
+    pub fn raw1(&self, a: f64) -> (f64, f64) {
+        (self.poly(&self.coeffs, a), self.poly(&self.d1, a))
+    }
+
     /// Value and first derivative w.r.t. the argument, clamped (as `eval`, without p'').
     #[inline]
     pub fn eval1(&self, a: f64) -> (f64, f64) {

@@ -10,8 +10,9 @@ const TABLE: usize = 256;
 /// The seed table of the inversion and the law's window in charge.
 #[derive(Clone, Debug)]
 pub struct SecantLaw {
-    /// C_cell(u) = cap · C_V(u) (see `Line::cap`).
+    /// C_cell(u) = cap · C_V(u) (see `Line::cap`), and 1/cap.
     cap: f64,
+    inv_cap: f64,
     /// Seed table of the inversion, uniform in Q over the window [q_first, q_last]:
     /// nodes u_k = u(q_first + k·dq) and slopes du/dQ there (cubic Hermite seed).
     table_u: Vec<f64>,
@@ -55,6 +56,7 @@ impl SecantLaw {
         let fast = Self::seed_is_accurate(&table_u, &table_du, q_first, dq, laws, cap);
         SecantLaw {
             cap,
+            inv_cap: 1.0 / cap,
             table_u,
             table_du,
             q_first,
@@ -129,7 +131,15 @@ impl SecantLaw {
         best
     }
 
-    /// Exact inversion of the secant law: the u with Q(u) = q, and du/dQ, d²u/dQ².
+    /// `voltage` and `curvature` together (unit tests).
+    #[cfg(test)]
+    pub fn cell_voltage(&self, laws: &Laws, q: f64) -> (f64, f64, f64) {
+        let (u, du) = self.voltage(laws, q);
+        (u, du, self.curvature(laws, u, du))
+    }
+
+    /// Exact inversion of the secant law: the u with Q(u) = q, and du/dQ (d²u/dQ², which
+    /// only the Jacobian needs, is `curvature`).
     ///
     /// Q is odd, so we solve for |q|. Below the window (|u| < window_fit_min/2) and above
     /// it (|u| > window_fit_max/2) C_V is constant and Q linear: u follows by one division.
@@ -139,16 +149,16 @@ impl SecantLaw {
     /// Q (Horner's bound 2·deg·ε·Σ|c_k|a^k: the polynomial's alternating terms cancel, so
     /// Q itself is known no better), with a last Newton correction. Typically 2 Newton
     /// evaluations. Deterministic: the result depends on q only, never on earlier calls.
-    pub fn cell_voltage(&self, laws: &Laws, q: f64) -> (f64, f64, f64) {
+    pub fn voltage(&self, laws: &Laws, q: f64) -> (f64, f64) {
         let aq = q.abs();
         let sign = if q < 0.0 { -1.0 } else { 1.0 };
         if !(aq > self.q_first) || !aq.is_finite() {
             let s = 1.0 / (self.cap * self.c_lo);
-            return (q * s, s, 0.0);
+            return (q * s, s);
         }
         if aq >= self.q_last {
             let s = 1.0 / (self.cap * self.c_hi);
-            return (q * s, s, 0.0);
+            return (q * s, s);
         }
         let x = (aq - self.q_first) / self.dq;
         let k = (x as usize).min(TABLE - 1);
@@ -158,22 +168,26 @@ impl SecantLaw {
         let u = hermite(t, lo, hi, d0, d1).clamp(lo, hi);
         let cv = &laws.c_v;
         if self.fast {
-            let (c, dc, _) = cv.raw(2.0 * u);
-            let u1 = (u - (self.cap * c * u - aq) / (self.cap * (c + 2.0 * u * dc))).clamp(lo, hi);
-            let (c, dc, d2c) = cv.raw(2.0 * u1);
-            let u2 = u1 - (self.cap * c * u1 - aq) / (self.cap * (c + 2.0 * u1 * dc));
-            let u2 = u2.clamp(lo, hi);
-            let q1 = self.cap * (c + 2.0 * u1 * dc);
-            let q2 = self.cap * (4.0 * dc + 4.0 * u1 * d2c);
-            let du = 1.0 / q1;
-            return (sign * u2, du, -sign * q2 * du * du * du);
+            // Two Newton corrections on Q(u)/cap = p(2u)·u = aq/cap (see the `fast` field).
+            let aq_c = aq * self.inv_cap;
+            let (c, dc) = cv.raw1(2.0 * u);
+            let u1 = (u - (c * u - aq_c) / (c + 2.0 * u * dc)).clamp(lo, hi);
+            let (c, dc) = cv.raw1(2.0 * u1);
+            let inv_slope = 1.0 / (c + 2.0 * u1 * dc);
+            let u2 = (u1 - (c * u1 - aq_c) * inv_slope).clamp(lo, hi);
+            return (sign * u2, inv_slope * self.inv_cap);
         }
-        let (u, c, dc, d2c) = newton_bracketed(cv, self.cap, aq, lo, hi, u);
-        // Derivatives in u of C(u) = p(2u): C_u = 2p', C_uu = 4p''.
-        let q1 = self.cap * (c + 2.0 * u * dc);
-        let q2 = self.cap * (4.0 * dc + 4.0 * u * d2c);
-        let du = 1.0 / q1;
-        (sign * u, du, -sign * q2 * du * du * du)
+        let (u, c, dc, _) = newton_bracketed(cv, self.cap, aq, lo, hi, u);
+        (sign * u, 1.0 / (self.cap * (c + 2.0 * u * dc)))
+    }
+
+    /// d²u/dQ² at the cell voltage `u` with du/dQ = `du` (the Jacobian's): with
+    /// C(u) = cap·p(2|u|), Q'' = sign(u)·cap·(4p' + 4|u| p'') and u'' = −Q'' u'³.
+    pub fn curvature(&self, laws: &Laws, u: f64, du: f64) -> f64 {
+        let (a, sign) = (u.abs(), if u < 0.0 { -1.0 } else { 1.0 });
+        let cv = &laws.c_v;
+        let q2 = self.cap * (4.0 * cv.slope(2.0 * a) + 4.0 * a * cv.curvature(2.0 * a));
+        -sign * q2 * du * du * du
     }
 }
 
