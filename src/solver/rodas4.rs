@@ -71,6 +71,19 @@ impl Controller {
     }
 }
 
+/// The step `integrate` attempts next (`plan_step`).
+#[derive(Clone, Copy, Debug)]
+struct Planned {
+    /// The step size to attempt.
+    h: f64,
+    /// The controller's proposal it came from.
+    h_proposed: f64,
+    /// Whether the step lands on the limit.
+    last: bool,
+    /// Whether it is the first attempt after an input jump.
+    jump: bool,
+}
+
 /// Why a step attempt failed before an error estimate existed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Failure {
@@ -335,32 +348,12 @@ impl Rodas4 {
                 self.ctl.flags &= !FLAG_NEED_INIT;
             }
 
-            // Choose this step: clamp to the limit, stretch over a small remainder, and
-            // split a remainder below 2h evenly instead of leaving a sliver.
-            let remaining = limit - self.t;
-            let h_proposed = self.ctl.h;
-            let jump = self.ctl.flags & FLAG_JUMP != 0;
-            let stretch = if jump { 1.0 / SAFETY } else { STRETCH };
-            let (mut h, mut last) = if remaining <= stretch * h_proposed {
-                (remaining, true)
-            } else if remaining < 2.0 * h_proposed {
-                (0.5 * remaining, false)
-            } else {
-                (h_proposed, false)
-            };
-            if !kink_tried {
-                // Predict the path with the step-start slope (y_stage is free until attempt).
-                for ((ys, y), f) in self.y_stage.iter_mut().zip(&self.y).zip(&self.f0) {
-                    *ys = y + h * f;
-                }
-                if let Some(s) = sys.kink_fraction(&self.y, &self.y_stage) {
-                    if s >= KINK_MIN_FRACTION && s * KINK_PAST < 1.0 {
-                        h *= s * KINK_PAST;
-                        last = false;
-                        kink_tried = true;
-                    }
-                }
-            }
+            let Planned {
+                h,
+                h_proposed,
+                last,
+                jump,
+            } = self.plan_step(sys, limit, &mut kink_tried);
             if !last && h <= 4.0 * f64::EPSILON * self.t.abs().max(f64::MIN_POSITIVE) {
                 self.ctl = accepted_ctl;
                 return Err(SolverError::StepSizeTooSmall { time: self.t, h });
@@ -377,50 +370,119 @@ impl Rodas4 {
                     kink_tried = false;
                 }
                 other => {
-                    self.stats.rejected += 1;
                     rejections += 1;
-                    let (ratio, last_failure) = match other {
-                        Ok(err) => {
-                            let mut ratio = 1.0
-                                / (fourth_root(err) / SAFETY)
-                                    .clamp(1.0 / RATIO_MAX, 1.0 / RATIO_MIN);
-                            // A kink the prediction missed: end the retry just past it.
-                            if !kink_tried {
-                                if let Some(s) = sys.kink_fraction(&self.y, &self.y_new) {
-                                    kink_tried = true;
-                                    ratio = (s * KINK_PAST).max(RATIO_MIN.min(ratio));
-                                }
-                            }
-                            (ratio, None)
-                        }
-                        Err(f) => (SHRINK_ON_FAILURE, Some(f)),
+                    let plan = Planned {
+                        h,
+                        h_proposed,
+                        last,
+                        jump,
                     };
-                    // Never grow right after a rejection (ratio < 1 here for err > 1).
-                    self.ctl.h = h * ratio.min(1.0);
-                    if jump && matches!(other, Ok(err) if err > JUMP_LARGE) {
-                        let h0 = self.initial_step(sys, t_end);
-                        self.ctl.h = self.ctl.h.min(h0);
-                    }
-                    self.ctl.flags = (self.ctl.flags | FLAG_REJECTED) & !FLAG_JUMP;
-                    if rejections >= MAX_REJECTIONS
-                        || self.ctl.h <= 4.0 * f64::EPSILON * self.t.abs().max(f64::MIN_POSITIVE)
+                    if let Err(e) =
+                        self.reject(sys, other, &plan, t_end, rejections, &mut kink_tried)
                     {
-                        let time = self.t;
-                        let h_failed = self.ctl.h;
                         self.ctl = accepted_ctl;
-                        return Err(match last_failure {
-                            Some(Failure::Singular) => SolverError::SingularMatrix { time, h },
-                            Some(Failure::NonFinite) => SolverError::NonFinite { time },
-                            None if rejections >= MAX_REJECTIONS => {
-                                SolverError::TooManyRejections { time, rejections }
-                            }
-                            None => SolverError::StepSizeTooSmall { time, h: h_failed },
-                        });
+                        return Err(e);
                     }
                 }
             }
         }
         Ok(())
+    }
+
+    /// This step's size: the proposal clamped to `limit`, stretched over a small
+    /// remainder, a remainder below 2h split evenly instead of leaving a sliver, and cut
+    /// just past a kink that the step-start slope predicts (once per step start).
+    fn plan_step<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        limit: f64,
+        kink_tried: &mut bool,
+    ) -> Planned {
+        let remaining = limit - self.t;
+        let h_proposed = self.ctl.h;
+        let jump = self.ctl.flags & FLAG_JUMP != 0;
+        let stretch = if jump { 1.0 / SAFETY } else { STRETCH };
+        let (mut h, mut last) = if remaining <= stretch * h_proposed {
+            (remaining, true)
+        } else if remaining < 2.0 * h_proposed {
+            (0.5 * remaining, false)
+        } else {
+            (h_proposed, false)
+        };
+        if !*kink_tried {
+            // Predict the path with the step-start slope (y_stage is free until attempt).
+            for ((ys, y), f) in self.y_stage.iter_mut().zip(&self.y).zip(&self.f0) {
+                *ys = y + h * f;
+            }
+            if let Some(s) = sys.kink_fraction(&self.y, &self.y_stage) {
+                if s >= KINK_MIN_FRACTION && s * KINK_PAST < 1.0 {
+                    h *= s * KINK_PAST;
+                    last = false;
+                    *kink_tried = true;
+                }
+            }
+        }
+        Planned {
+            h,
+            h_proposed,
+            last,
+            jump,
+        }
+    }
+
+    /// A rejected attempt (error estimate above 1, or a failure before one existed): the
+    /// next proposal, or the error that ends the integration after `rejections`
+    /// consecutive rejections or at a step size at the rounding level of t.
+    fn reject<S: OdeSystem>(
+        &mut self,
+        sys: &mut S,
+        outcome: Result<f64, Failure>,
+        plan: &Planned,
+        t_end: f64,
+        rejections: u32,
+        kink_tried: &mut bool,
+    ) -> Result<(), SolverError> {
+        self.stats.rejected += 1;
+        let h = plan.h;
+        let (ratio, last_failure) = match outcome {
+            Ok(err) => {
+                let mut ratio =
+                    1.0 / (fourth_root(err) / SAFETY).clamp(1.0 / RATIO_MAX, 1.0 / RATIO_MIN);
+                // A kink the prediction missed: end the retry just past it.
+                if !*kink_tried {
+                    if let Some(s) = sys.kink_fraction(&self.y, &self.y_new) {
+                        *kink_tried = true;
+                        ratio = (s * KINK_PAST).max(RATIO_MIN.min(ratio));
+                    }
+                }
+                (ratio, None)
+            }
+            Err(f) => (SHRINK_ON_FAILURE, Some(f)),
+        };
+        // Never grow right after a rejection (ratio < 1 here for err > 1).
+        self.ctl.h = h * ratio.min(1.0);
+        if plan.jump && matches!(outcome, Ok(err) if err > JUMP_LARGE) {
+            let h0 = self.initial_step(sys, t_end);
+            self.ctl.h = self.ctl.h.min(h0);
+        }
+        self.ctl.flags = (self.ctl.flags | FLAG_REJECTED) & !FLAG_JUMP;
+        if rejections < MAX_REJECTIONS
+            && self.ctl.h > 4.0 * f64::EPSILON * self.t.abs().max(f64::MIN_POSITIVE)
+        {
+            return Ok(());
+        }
+        let time = self.t;
+        Err(match last_failure {
+            Some(Failure::Singular) => SolverError::SingularMatrix { time, h },
+            Some(Failure::NonFinite) => SolverError::NonFinite { time },
+            None if rejections >= MAX_REJECTIONS => {
+                SolverError::TooManyRejections { time, rejections }
+            }
+            None => SolverError::StepSizeTooSmall {
+                time,
+                h: self.ctl.h,
+            },
+        })
     }
 
     /// One step of exactly `h` without error control (for the order tests). Returns the
