@@ -132,44 +132,9 @@ impl Actuator {
         let seg = params.l / n as f64;
         let line = Line::new(&params, &laws);
         let chain = Chain::new(&params);
-        let r = params.h_s / 2.0;
-        let ei_slope = (2.0 * params.b / 3.0)
-            * r
-            * r
-            * r
-            * ((1.0 + 2.0 * params.h_p / params.h_s).powi(3) - 1.0);
-        let ei_const = (2.0 * params.b / 3.0) * r * r * r * params.e_s;
-        let lv0 = laws.at(0.0);
-        let ei0 = ei_slope * lv0.e_p + ei_const;
-        let k0 = vec![ei0 / seg; n];
-        let omega = chain.natural_frequencies(&k0).ok_or_else(|| {
-            ParamError::new(
-                "n",
-                "the mass matrix at θ = 0 is not positive definite".to_string(),
-            )
-        })?;
-        let w1 = omega[0];
-        if !(w1 > 0.0 && w1.is_finite()) {
-            return Err(ParamError::new(
-                "L",
-                format!("the first natural frequency is not positive ({w1} rad/s)"),
-            ));
-        }
-        let mut f = [0.0; 3];
-        for (fk, w) in f.iter_mut().zip(omega.iter()) {
-            *fk = w / (2.0 * std::f64::consts::PI);
-        }
-        let beta = 2.0 * params.zeta / w1;
-        let cv0 = lv0.c_v;
-        let constants = Constants {
-            f,
-            // Table 1, eqs. 2–4, laws at u = 0.
-            tau_d: params.h_p * params.h_p * cv0 / params.sigma_i_top,
-            tau_s: (params.h_s / params.sigma_s) * cv0 * params.h_p / 2.0,
-            tau_l: params.l * params.l * cv0 / 2.0 * (1.0 / lv0.sigma_top + 1.0 / lv0.sigma_bot),
-            ei: ei0,
-            beta,
-        };
+        let (ei_slope, ei_const) = bending_stiffness(&params);
+        let constants = reported_constants(&params, &laws, &chain, ei_slope, ei_const)?;
+        let beta = constants.beta;
         let massless = params.massless;
         let dim = if massless { 2 * n } else { 3 * n } + ENERGIES;
         let z = vec![0.0; n];
@@ -517,6 +482,58 @@ impl Actuator {
     pub fn stiffness_and_moment(&self) -> (&[f64], &[f64]) {
         (&self.k, &self.m_act)
     }
+}
+
+/// EI(u) = ei_slope·E_P(u) + ei_const of the three-layer section (eq. 5): the SPE core of
+/// half-thickness h_S/2 and the two electrodes of thickness h_P around it.
+fn bending_stiffness(p: &Params) -> (f64, f64) {
+    let r = p.h_s / 2.0;
+    let ei_slope = (2.0 * p.b / 3.0) * r * r * r * ((1.0 + 2.0 * p.h_p / p.h_s).powi(3) - 1.0);
+    let ei_const = (2.0 * p.b / 3.0) * r * r * r * p.e_s;
+    (ei_slope, ei_const)
+}
+
+/// The constants of docs/model.md §7, laws at u = 0: the first three natural frequencies of
+/// the chain at rest, the damping coefficient β = 2ζ/ω₁, the time constants of Table 1
+/// (eqs. 2–4) and EI(0). Refused when the chain has no positive first frequency.
+fn reported_constants(
+    p: &Params,
+    laws: &Laws,
+    chain: &Chain,
+    ei_slope: f64,
+    ei_const: f64,
+) -> Result<Constants, ParamError> {
+    let seg = p.l / p.n as f64;
+    let lv0 = laws.at(0.0);
+    let ei0 = ei_slope * lv0.e_p + ei_const;
+    let k0 = vec![ei0 / seg; p.n];
+    let omega = chain.natural_frequencies(&k0).ok_or_else(|| {
+        ParamError::new(
+            "n",
+            "the mass matrix at θ = 0 is not positive definite".to_string(),
+        )
+    })?;
+    let w1 = omega[0];
+    if !(w1 > 0.0 && w1.is_finite()) {
+        return Err(ParamError::new(
+            "L",
+            format!("the first natural frequency is not positive ({w1} rad/s)"),
+        ));
+    }
+    let mut f = [0.0; 3];
+    for (fk, w) in f.iter_mut().zip(omega.iter()) {
+        *fk = w / (2.0 * std::f64::consts::PI);
+    }
+    let cv0 = lv0.c_v;
+    Ok(Constants {
+        f,
+        // Table 1, eqs. 2–4, laws at u = 0.
+        tau_d: p.h_p * p.h_p * cv0 / p.sigma_i_top,
+        tau_s: (p.h_s / p.sigma_s) * cv0 * p.h_p / 2.0,
+        tau_l: p.l * p.l * cv0 / 2.0 * (1.0 / lv0.sigma_top + 1.0 / lv0.sigma_bot),
+        ei: ei0,
+        beta: 2.0 * p.zeta / w1,
+    })
 }
 
 impl OdeSystem for Actuator {
