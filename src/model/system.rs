@@ -117,6 +117,8 @@ pub struct Actuator {
     pub(super) w2: Vec<f64>,
     pub(super) piv2: Vec<usize>,
     pub(super) c_fact: f64,
+    /// 1/c_fact.
+    pub(super) inv_c_fact: f64,
     pub(super) bmat: Vec<f64>,
     pub(super) col: Vec<f64>,
     pub(super) col2: Vec<f64>,
@@ -188,6 +190,7 @@ impl Actuator {
             w2: nn.clone(),
             piv2: vec![0; n],
             c_fact: f64::NAN,
+            inv_c_fact: f64::NAN,
             bmat: nn,
             col: z.clone(),
             col2: z.clone(),

@@ -179,6 +179,7 @@ impl Actuator {
                 return false;
             }
             self.c_fact = c;
+            self.inv_c_fact = 1.0 / c;
             return true;
         }
         let nn = n * n;
@@ -193,12 +194,15 @@ impl Actuator {
             return false;
         }
         self.c_fact = c;
+        self.inv_c_fact = 1.0 / c;
         true
     }
 
     pub(super) fn solve_impl(&mut self, b: &mut [f64]) {
         let n = self.n;
-        let c = self.c_fact;
+        // W's shift c enters as 1/c only (kept by `factorize`): 2n + 7 multiplications
+        // instead of divisions per solve.
+        let inv_c = self.inv_c_fact;
         let nc = self.ncol();
         // 1. Electrical block.
         self.x[..n].copy_from_slice(&b[..n]);
@@ -216,7 +220,7 @@ impl Actuator {
             // x_ω; b_θ/c goes to col2.
             for i in 0..n {
                 self.col[i] = self.dtau[i] * self.x[i];
-                self.col2[i] = b[n + i] / c;
+                self.col2[i] = b[n + i] * inv_c;
             }
             self.mech.solve(
                 &self.col,
@@ -225,13 +229,13 @@ impl Actuator {
                 &mut self.x[2 * n..3 * n],
             );
             for i in 0..n {
-                self.x[n + i] = (b[n + i] + self.x[2 * n + i]) / c;
+                self.x[n + i] = (b[n + i] + self.x[2 * n + i]) * inv_c;
             }
         }
         // 3. Energies: pure quadratures, substitution.
         for r in 0..ENERGIES {
             let s = b[nc + r] + dot(&self.je[r * nc..(r + 1) * nc], &self.x[..nc]);
-            b[nc + r] = s / c;
+            b[nc + r] = s * inv_c;
         }
         b[..nc].copy_from_slice(&self.x);
     }
