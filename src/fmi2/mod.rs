@@ -135,12 +135,13 @@ mod tests {
             .iter()
             .any(|(standard, _)| *standard == Fmi2::STANDARD));
         assert!(require::<Fmi2>(Capability::FmuState).is_ok());
-        let e = require::<Fmi2>(Capability::DirectionalDerivative).unwrap_err();
+        assert!(require::<Fmi2>(Capability::DirectionalDerivative).is_ok());
+        let e = require::<Fmi2>(Capability::OutputDerivatives).unwrap_err();
         assert_eq!(
             e.message,
             format!(
-                "not provided: the modelDescription declares {}=\"false\"",
-                Fmi2::attribute(Capability::DirectionalDerivative)
+                "not provided: the modelDescription declares {}=\"0\"",
+                Fmi2::attribute(Capability::OutputDerivatives)
             )
         );
     }

@@ -112,12 +112,13 @@ mod tests {
             .iter()
             .any(|(standard, _)| *standard == Fmi3::STANDARD));
         assert!(require::<Fmi3>(Capability::FmuState).is_ok());
-        let e = require::<Fmi3>(Capability::DirectionalDerivative).unwrap_err();
+        assert!(require::<Fmi3>(Capability::DirectionalDerivative).is_ok());
+        let e = require::<Fmi3>(Capability::OutputDerivatives).unwrap_err();
         assert_eq!(
             e.message,
             format!(
-                "not provided: the modelDescription declares {}=\"false\"",
-                Fmi3::attribute(Capability::DirectionalDerivative)
+                "not provided: the modelDescription declares {}=\"0\"",
+                Fmi3::attribute(Capability::OutputDerivatives)
             )
         );
     }
