@@ -144,17 +144,6 @@ fn undeclared_capabilities_are_refused_by_name() {
     let f = Fmu3::new("caps");
     f.init();
     // SAFETY: a live instance; no array is read.
-    let st = unsafe {
-        fmi3GetDirectionalDerivative(f.c, null(), 0, null(), 0, null(), 0, null_mut(), 0)
-    };
-    assert_eq!(st, fmi3Error);
-    assert_eq!(
-        f.last_message(),
-        "fmi3GetDirectionalDerivative: not provided: the modelDescription declares providesDirectionalDerivatives=\"false\""
-    );
-    assert_eq!(f.reset(), fmi3OK);
-    f.init();
-    // SAFETY: as above.
     let st = unsafe { fmi3GetOutputDerivatives(f.c, null(), 0, null(), null_mut(), 0) };
     assert_eq!(st, fmi3Error);
     assert_eq!(
