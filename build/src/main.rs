@@ -25,7 +25,7 @@ commands:
   bench             cargo bench --bench simulation and the Python benchmarks
   venv              make .venv with every pinned lock of requirements/ (what `test` needs)
   install-tools     as root: what `test` installs with apt-get when it is missing (the
-                    cross toolchains of scripts/install-cross.sh, chromium, libtbb12)";
+                    tools of scripts/tools.txt, installed by scripts/install-tools.sh)";
 
 /// `cargo fmu inspect PLATFORM FILE`.
 fn inspect(platform: &str, file: &str) -> fmu_build::Result<()> {

@@ -1,8 +1,10 @@
 //! Running other programs: say what runs, and fail loudly with the exit status.
 
 use std::ffi::OsStr;
-use std::path::PathBuf;
-use std::process::{Command, ExitStatus};
+use std::io::{BufRead, BufReader, Read, Write};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
 use crate::{Error, Result};
@@ -44,30 +46,116 @@ pub fn status(c: &mut Command) -> Result<ExitStatus> {
         what: what.clone(),
         detail: format!("could not start: {e}"),
     })?;
-    let mut next = HEARTBEAT;
-    let st = loop {
+    // Its output goes straight to the terminal, unseen here: a line every 15 s.
+    let quiet = Mutex::new(Instant::now());
+    let st = wait_with_heartbeat(&mut child, &what, &quiet, true)?;
+    eprintln!("    ({} s: {})", seconds(started.elapsed()), short(&what));
+    Ok(st)
+}
+
+/// Wait for `child`, printing a "still running" line whenever nothing was printed for 15 s
+/// (`quiet` holds when the last line was; `always`: every 15 s, the output being unseen).
+fn wait_with_heartbeat(
+    child: &mut Child,
+    what: &str,
+    quiet: &Mutex<Instant>,
+    always: bool,
+) -> Result<ExitStatus> {
+    let started = Instant::now();
+    loop {
         match child.try_wait() {
-            Ok(Some(st)) => break st,
+            Ok(Some(st)) => return Ok(st),
             Ok(None) => {}
             Err(e) => {
                 return Err(Error::Command {
-                    what,
+                    what: what.to_string(),
                     detail: format!("could not wait for it: {e}"),
                 })
             }
         }
-        if started.elapsed() >= next {
-            eprintln!(
-                "    ... still running after {:.0} s: {}",
-                started.elapsed().as_secs_f64(),
-                short(&what)
-            );
-            next += HEARTBEAT;
+        {
+            let mut last = quiet.lock().unwrap_or_else(|p| p.into_inner());
+            if last.elapsed() >= HEARTBEAT {
+                let silent = if always {
+                    String::new()
+                } else {
+                    " (no output for 15 s)".into()
+                };
+                eprintln!(
+                    "    ... still running after {:.0} s{silent}: {}",
+                    started.elapsed().as_secs_f64(),
+                    short(what)
+                );
+                *last = Instant::now();
+            }
         }
         std::thread::sleep(Duration::from_millis(100));
+    }
+}
+
+/// Run `c` to completion, its stdout returned, its stderr printed as it comes, each line
+/// after `prefix` (parallel builds: which one it is) and copied to `log` if given; a
+/// "still running" line when it has been quiet for 15 s. An error unless it exits with 0.
+pub fn stream(c: &mut Command, prefix: &str, log: Option<&Path>) -> Result<String> {
+    let what = describe(c);
+    let mut log_file = match log {
+        Some(path) => {
+            let io = |source| Error::Io {
+                path: path.to_path_buf(),
+                source,
+            };
+            if let Some(dir) = path.parent() {
+                std::fs::create_dir_all(dir).map_err(io)?;
+            }
+            Some(std::fs::File::create(path).map_err(io)?)
+        }
+        None => None,
     };
-    eprintln!("    ({} s: {})", seconds(started.elapsed()), short(&what));
-    Ok(st)
+    let mut child = c
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| Error::Command {
+            what: what.clone(),
+            detail: format!("could not start: {e}"),
+        })?;
+    let quiet = Mutex::new(Instant::now());
+    let (mut out, err) = (child.stdout.take(), child.stderr.take());
+    let (stdout, st) = std::thread::scope(|s| {
+        let reader = s.spawn(|| {
+            let mut text = String::new();
+            if let Some(o) = out.as_mut() {
+                let _ = o.read_to_string(&mut text);
+            }
+            text
+        });
+        s.spawn(|| {
+            let Some(err) = err else { return };
+            for line in BufReader::new(err).lines().map_while(std::io::Result::ok) {
+                eprintln!("{prefix}{line}");
+                if let Some(f) = log_file.as_mut() {
+                    let _ = writeln!(f, "{line}");
+                }
+                *quiet.lock().unwrap_or_else(|p| p.into_inner()) = Instant::now();
+            }
+        });
+        let st = wait_with_heartbeat(&mut child, &what, &quiet, false);
+        (reader.join().unwrap_or_default(), st)
+    });
+    let st = st?;
+    if st.success() {
+        Ok(stdout)
+    } else {
+        Err(Error::Command {
+            what,
+            detail: format!("exit status {}\n{stdout}", code(st)),
+        })
+    }
+}
+
+/// Run `c` to completion, its stdout returned, its stderr printed as it comes.
+pub fn capture(c: &mut Command) -> Result<String> {
+    stream(c, "    ", None)
 }
 
 /// A duration for messages: one decimal below a minute, else "2 min 05 s".
@@ -206,24 +294,58 @@ impl Background {
         };
         let waited = Instant::now();
         let ended_before = matches!(child.try_wait(), Ok(Some(_)));
-        let st = child.wait().map_err(|e| Error::Command {
-            what: self.what.clone(),
-            detail: format!("could not wait for it: {e}"),
-        })?;
         banner(&format!(
-            "ran in the background: {} (started {} s ago; {})",
+            "{} in the background: {} (started {} s ago)",
+            if ended_before { "ran" } else { "running" },
             short(&self.what),
             seconds(self.started.elapsed()),
-            if ended_before {
-                "it had ended before it was needed".to_string()
-            } else {
-                format!("waited {} s for it here", seconds(waited.elapsed()))
-            }
         ));
         eprintln!("    $ {}", self.what);
+        // Its log so far, then each new line as it is written, until it ends.
+        let mut printed = 0;
+        let show = |printed: &mut usize| {
+            let text = std::fs::read_to_string(&self.log).unwrap_or_default();
+            let Some(done) = text.get(*printed..).and_then(|t| t.rfind('\n')) else {
+                return false;
+            };
+            for line in text[*printed..*printed + done].lines() {
+                eprintln!("    | {line}");
+            }
+            *printed += done + 1;
+            true
+        };
+        let mut quiet = Instant::now();
+        let st = loop {
+            if show(&mut printed) {
+                quiet = Instant::now();
+            }
+            match child.try_wait() {
+                Ok(Some(st)) => break st,
+                Ok(None) => {}
+                Err(e) => {
+                    return Err(Error::Command {
+                        what: self.what.clone(),
+                        detail: format!("could not wait for it: {e}"),
+                    })
+                }
+            }
+            if quiet.elapsed() >= HEARTBEAT {
+                eprintln!(
+                    "    ... still waiting for it after {:.0} s: {}",
+                    waited.elapsed().as_secs_f64(),
+                    short(&self.what)
+                );
+                quiet = Instant::now();
+            }
+            std::thread::sleep(Duration::from_millis(200));
+        };
+        show(&mut printed);
         let text = std::fs::read_to_string(&self.log).unwrap_or_default();
-        for line in text.lines() {
-            eprintln!("    | {line}");
+        if let Some(rest) = text.get(printed..).filter(|r| !r.is_empty()) {
+            eprintln!("    | {rest}");
+        }
+        if !ended_before {
+            eprintln!("    (waited {} s for it here)", seconds(waited.elapsed()));
         }
         if st.success() {
             Ok(())

@@ -16,7 +16,7 @@
 //! 7. the Python venv: requirements/package.txt, examples.txt and test.txt, and the editable
 //!    `examples/` package (downloads once; nothing while the stamps match)
 //! 8. `ruff check` and `ruff format --check` of the Python code
-//! 9. the cross toolchains of every platform (scripts/install-cross.sh when missing, as
+//! 9. the cross toolchains of every platform (scripts/install-tools.sh when missing, as
 //!    root; otherwise the platform is skipped with one line, never with CI=true)
 //! 10. `package`: the FMI 2.0 FMU (linux64, win64, darwin64) and the FMI 3.0 FMU (those and
 //!     aarch64-linux, darwin as two slices) from the same libraries, each validated by FMPy
@@ -137,107 +137,47 @@ impl<'a> Step<'a> {
     }
 }
 
-/// Are we root on a Debian-like system (so that `apt-get install` works as it is)?
-fn can_apt() -> bool {
-    let root = Command::new("id")
-        .arg("-u")
-        .output()
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim() == "0")
-        .unwrap_or(false);
-    root && available("apt-get", &["--version"])
-}
-
 /// The first of `names` on PATH.
 fn which(names: &[&str]) -> Option<PathBuf> {
-    let path = std::env::var_os("PATH")?;
-    for dir in std::env::split_paths(&path) {
-        for n in names {
-            let p = dir.join(n);
-            if p.is_file() {
-                return Some(p);
-            }
-        }
-    }
-    None
+    crate::platforms::toolchain::find_program(names)
 }
 
-const CHROMIUM: &[&str] = &["chromium", "chromium-browser"];
+const INSTALL: &str = "sudo bash scripts/install-tools.sh";
 
-/// Headless Chromium for the documentation check: on PATH, else installed with apt-get
-/// (Debian's `chromium`) when we are root, else the reason it is missing.
+/// Headless Chromium for the documentation check, or why it is missing.
 fn chromium() -> std::result::Result<PathBuf, String> {
-    if let Some(p) = which(CHROMIUM) {
-        return Ok(p);
-    }
-    if !can_apt() {
-        return Err("chromium is not installed: apt-get install chromium".into());
-    }
-    banner("installing Debian's chromium for the documentation check (apt-get, once)");
-    let apt = |args: &[&str]| {
-        run(Command::new("apt-get")
-            .args(args)
-            .env("DEBIAN_FRONTEND", "noninteractive"))
-    };
-    // The package lists are usually fresh (scripts/install-cross.sh updated them just
-    // before, in the same background install): update only when the install fails.
-    apt(&["install", "-y", "-q", "--no-install-recommends", "chromium"])
-        .or_else(|_| {
-            apt(&["update", "-q"])
-                .and_then(|()| apt(&["install", "-y", "-q", "--no-install-recommends", "chromium"]))
-        })
-        .map_err(|e| format!("apt-get install chromium failed: {e}"))?;
-    which(CHROMIUM).ok_or_else(|| "apt-get installed chromium but it is not on PATH".into())
+    which(&["chromium", "chromium-browser"]).ok_or_else(|| {
+        format!("chromium is not installed: {INSTALL} (or apt-get install chromium)")
+    })
 }
 
-/// ecospy's engine links Intel TBB (`libtbb.so.12`): Debian's libtbb12, installed with
-/// apt-get when missing and we are root; otherwise the reason it is missing.
-fn libtbb_present() -> bool {
-    [
+/// ecospy's engine links Intel TBB (`libtbb.so.12`, Debian's libtbb12).
+fn libtbb() -> std::result::Result<(), String> {
+    let present = [
         "/usr/lib/x86_64-linux-gnu/libtbb.so.12",
         "/usr/lib/libtbb.so.12",
     ]
     .iter()
-    .any(|p| Path::new(p).is_file())
+    .any(|p| Path::new(p).is_file());
+    if present {
+        Ok(())
+    } else {
+        Err(format!(
+            "libtbb12 (for ecospy) is not installed: {INSTALL} (or apt-get install libtbb12)"
+        ))
+    }
 }
 
-fn libtbb() -> std::result::Result<(), String> {
-    if libtbb_present() {
-        return Ok(());
-    }
-    if !can_apt() {
-        return Err("libtbb12 (for ecospy) is not installed: apt-get install libtbb12".into());
-    }
-    banner("installing Debian's libtbb12 for ecospy (apt-get, once)");
-    let apt = |args: &[&str]| {
-        run(Command::new("apt-get")
-            .args(args)
-            .env("DEBIAN_FRONTEND", "noninteractive"))
-    };
-    apt(&["install", "-y", "-q", "--no-install-recommends", "libtbb12"])
-        .or_else(|_| {
-            apt(&["update", "-q"])
-                .and_then(|()| apt(&["install", "-y", "-q", "--no-install-recommends", "libtbb12"]))
-        })
-        .map_err(|e| format!("apt-get install libtbb12 failed: {e}"))
-}
-
-/// `cargo fmu install-tools`: as root on Debian, everything `cargo fmu test` installs
-/// with apt-get and pip outside the Python venv when it is missing: the cross toolchains
-/// (scripts/install-cross.sh), Chromium and libtbb12. Without root it installs nothing
-/// (the test steps then say what is missing).
+/// `cargo fmu install-tools`: as root, `bash scripts/install-tools.sh` when a tool of
+/// scripts/tools.txt is missing (the cross toolchains, valgrind, Chromium, libtbb12); it
+/// checks afterwards that every one runs. Without root it installs nothing.
 pub fn install_tools() -> Result<()> {
-    testing::install_missing()?;
-    if can_apt() {
-        chromium().map_err(Error::Check)?;
-        libtbb().map_err(Error::Check)?;
-    }
-    Ok(())
+    testing::install_tools()
 }
 
 /// Would [`install_tools`] install anything here?
 fn tools_to_install() -> bool {
     testing::can_install_missing()
-        || (can_apt() && (which(CHROMIUM).is_none() || !libtbb_present()))
 }
 
 /// The installs that wait on the network (pip's and apt-get's downloads), started before
@@ -343,17 +283,6 @@ pub fn test() -> Result<()> {
     steps.push(Step::run("cargo test", || {
         run(cargo().args(["test", "--profile", "opt", "--workspace"]))
     }));
-    let script = root.join("scripts/valgrind.sh");
-    steps.push(if available("valgrind", &["--version"]) {
-        Step::run("valgrind memcheck (20 cycles)", move || {
-            run(Command::new("bash").arg(&script).arg("20"))
-        })
-    } else {
-        Step::skip(
-            "valgrind memcheck (20 cycles)",
-            "valgrind is not installed: apt-get install valgrind",
-        )
-    });
     steps.push(Step::run("codegen --check", || codegen(true)));
     steps.push(Step::run("python venv", || {
         Prefetch::wait(&prefetch.venv);
@@ -377,6 +306,19 @@ pub fn test() -> Result<()> {
         *prepared.borrow_mut() = testing::prepare()?;
         Ok(())
     }));
+    let script = root.join("scripts/valgrind.sh");
+    steps.push(Step::run_or_skip(
+        "valgrind memcheck (20 cycles)",
+        move || {
+            if available("valgrind", &["--version"]) {
+                run(Command::new("bash").arg(&script).arg("20")).map(|()| Ran::Done)
+            } else {
+                Ok(Ran::Skipped(format!(
+                    "valgrind is not installed: {INSTALL} (or apt-get install valgrind)"
+                )))
+            }
+        },
+    ));
     steps.push(Step::run("package", || {
         if prepared.borrow().platforms.contains(&Platform::Win64) {
             *wine_build.borrow_mut() = testing::spawn_wine_test_build()

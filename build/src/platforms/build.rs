@@ -17,16 +17,15 @@
 //! to the linker (so the arm64 slice's ad-hoc signature, made by the linker, covers it),
 //! merged into one universal Mach-O by `llvm-lipo`.
 
-use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
 use super::toolchain::{self, Linker, Missing, StdSource, TargetToolchain};
 use super::{Platform, MACOS_MIN_ARM64, MACOS_MIN_X86_64};
-use crate::process::{describe, run, target_dir};
+use crate::process::{describe, run, stream, target_dir};
 use crate::{Error, Result, MODEL_IDENTIFIER};
 
 /// One platform's built library.
@@ -235,21 +234,20 @@ fn json_string_array(line: &str, key: &str) -> Option<Vec<String>> {
     }
 }
 
-/// One Rust target built: its cdylib, how long the build took, and what cargo printed
-/// (the command line first).
+/// One Rust target built: its cdylib and how long the build took.
 struct TargetBuild {
     library: Result<PathBuf>,
     seconds: f64,
-    log: String,
 }
 
-/// Build one Rust target, cargo's diagnostics going to [`log_path`] rather than to the
-/// terminal (two builds run at once: their lines would interleave).
+/// Build one Rust target, cargo's diagnostics streamed as they come, each line after
+/// `[target]` (two builds run at once), and kept in [`log_path`].
 fn build_target(t: &TargetToolchain) -> TargetBuild {
     let started = Instant::now();
     let mut c = cargo_command(t);
-    let head = format!("    {}\n    $ {}\n", t.describe(), describe(&c));
-    let library = run_logged(&mut c, &log_path(t.target)).and_then(|messages| {
+    let prefix = format!("    [{}] ", t.target);
+    eprintln!("{prefix}{}\n{prefix}$ {}", t.describe(), describe(&c));
+    let library = stream(&mut c, &prefix, Some(&log_path(t.target))).and_then(|messages| {
         cdylib_from_messages(&messages).ok_or_else(|| {
             Error::Check(format!(
                 "cargo reported no cdylib of trilayer_fmu for {} (its JSON messages name none)",
@@ -257,54 +255,10 @@ fn build_target(t: &TargetToolchain) -> TargetBuild {
             ))
         })
     });
-    let log = std::fs::read_to_string(log_path(t.target)).unwrap_or_default();
     TargetBuild {
         library,
         seconds: started.elapsed().as_secs_f64(),
-        log: format!("{head}{log}"),
     }
-}
-
-/// Run `c` with stderr to `log`; its stdout (cargo's JSON messages).
-fn run_logged(c: &mut Command, log: &Path) -> Result<String> {
-    let io = |source| Error::Io {
-        path: log.to_path_buf(),
-        source,
-    };
-    if let Some(dir) = log.parent() {
-        std::fs::create_dir_all(dir).map_err(io)?;
-    }
-    let file = std::fs::File::create(log).map_err(io)?;
-    let mut child = c
-        .stdout(Stdio::piped())
-        .stderr(file)
-        .spawn()
-        .map_err(|e| Error::Command {
-            what: describe(c),
-            detail: format!("could not start: {e}"),
-        })?;
-    let mut messages = String::new();
-    if let Some(out) = child.stdout.take() {
-        for line in BufReader::new(out).lines().map_while(std::io::Result::ok) {
-            messages.push_str(&line);
-            messages.push('\n');
-        }
-    }
-    let status = child.wait().map_err(|e| Error::Command {
-        what: describe(c),
-        detail: e.to_string(),
-    })?;
-    if !status.success() {
-        return Err(Error::Command {
-            what: describe(c),
-            detail: format!(
-                "exit status {} (cargo's output is above and in {})",
-                crate::process::code(status),
-                log.display()
-            ),
-        });
-    }
-    Ok(messages)
 }
 
 fn copy(from: &Path, to: &Path) -> Result<()> {
@@ -350,7 +304,7 @@ pub fn build_all(platforms: &[(Platform, Vec<TargetToolchain>)]) -> Result<Vec<B
     let lanes = lanes(tasks.len());
     if lanes > 1 {
         eprintln!(
-            "    building {} Rust targets, {lanes} at a time (each one's output when it is done)",
+            "    building {} Rust targets, {lanes} at a time (each line after its target)",
             tasks.len()
         );
     }
@@ -366,7 +320,6 @@ pub fn build_all(platforms: &[(Platform, Vec<TargetToolchain>)]) -> Result<Vec<B
                 };
                 let b = build_target(t);
                 let mut done = done.lock().unwrap_or_else(|p| p.into_inner());
-                eprint!("{}", b.log);
                 match &b.library {
                     Ok(lib) => eprintln!("    built {} in {:.1} s", lib.display(), b.seconds),
                     Err(e) => eprintln!("    {} failed after {:.1} s: {e}", t.target, b.seconds),

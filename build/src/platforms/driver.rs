@@ -17,7 +17,7 @@ use trilayer_fmu::variables::{self, Causality, VarType};
 use super::toolchain::find_program;
 use super::wine;
 use super::Platform;
-use crate::process::{describe, run};
+use crate::process::{capture, describe, run};
 use crate::{Error, Result};
 
 /// Which FMI version's driver.
@@ -168,22 +168,8 @@ pub fn run_driver_for(platform: Platform, library: &Path, fmi: Fmi) -> Result<St
     };
     c.arg(library_arg).args(experiment_args_for(fmi));
     eprintln!("    $ {}", describe(&c));
-    let out = c.output().map_err(|e| Error::Command {
-        what: describe(&c),
-        detail: format!("could not start: {e}"),
-    })?;
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    if !out.status.success() {
-        return Err(Error::Command {
-            what: describe(&c),
-            detail: format!(
-                "exit status {}\n{stdout}{}",
-                crate::process::code(out.status),
-                String::from_utf8_lossy(&out.stderr)
-            ),
-        });
-    }
-    Ok(stdout)
+    // Wine's first start in a new prefix is quiet for half a minute: stderr as it comes.
+    capture(&mut c)
 }
 
 /// The lines of a driver's output that describe the experiment's results, the same for

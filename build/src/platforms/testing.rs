@@ -1,6 +1,6 @@
 //! The platform steps of `cargo fmu test`:
 //! - [`prepare`]: every platform's toolchain and test runner, installed by
-//!   scripts/install-cross.sh when missing (as root); without root a platform is skipped
+//!   scripts/install-tools.sh when missing (as root); without root a platform is skipped
 //!   with one line naming the install command, and the summary lists it. With CI=true
 //!   nothing is skipped: a platform that cannot be built fails the run.
 //! - [`run_drivers`]: the C driver on linux64, win64 (Wine) and aarch64-linux (qemu-user),
@@ -87,40 +87,45 @@ fn ci() -> bool {
     std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
 }
 
-/// Is something missing for a platform that [`install_missing`] would install (we are
-/// root)?
-pub fn can_install_missing() -> bool {
-    is_root() && Platform::ALL.into_iter().any(|p| missing(p).is_some())
+/// Does every tool of scripts/tools.txt run (`bash scripts/install-tools.sh --check`)?
+pub fn tools_complete() -> bool {
+    Command::new("bash")
+        .current_dir(crate::repo_root())
+        .args([INSTALL_SCRIPT, "--check"])
+        .env("CROSS_VENV", toolchain::cross_venv())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .is_ok_and(|s| s.success())
 }
 
-/// As root, install what any platform is missing (scripts/install-cross.sh); the seconds
-/// it took (0 when nothing was missing or we are not root).
-pub fn install_missing() -> Result<f64> {
-    let absent: Vec<(Platform, String)> = Platform::ALL
-        .into_iter()
-        .filter_map(|p| missing(p).map(|m| (p, m)))
-        .collect();
-    if absent.is_empty() || !is_root() {
-        return Ok(0.0);
-    }
-    for (p, why) in &absent {
-        eprintln!("    {p}: {why}");
+/// Would [`install_tools`] install anything (we are root and a tool is missing)?
+pub fn can_install_missing() -> bool {
+    is_root() && !tools_complete()
+}
+
+/// As root, when a tool of scripts/tools.txt is missing: `bash scripts/install-tools.sh`,
+/// which installs them and then checks that every one runs (failing with the package of
+/// any that does not). Without root it installs nothing: the steps say what is missing.
+pub fn install_tools() -> Result<()> {
+    if !can_install_missing() {
+        return Ok(());
     }
     banner(&format!(
-        "installing the cross toolchains: bash {INSTALL_SCRIPT}"
+        "installing the missing tools: bash {INSTALL_SCRIPT}"
     ));
-    let t0 = Instant::now();
     run(Command::new("bash")
         .current_dir(crate::repo_root())
         .arg(INSTALL_SCRIPT)
-        .env("CROSS_VENV", toolchain::cross_venv()))?;
-    Ok(t0.elapsed().as_secs_f64())
+        .env("CROSS_VENV", toolchain::cross_venv()))
 }
 
 /// Find (or install) what every platform needs.
 pub fn prepare() -> Result<Prepared> {
+    let t0 = Instant::now();
+    install_tools()?;
     let mut out = Prepared {
-        install_seconds: install_missing()?,
+        install_seconds: t0.elapsed().as_secs_f64(),
         ..Prepared::default()
     };
     for p in Platform::ALL {

@@ -95,7 +95,7 @@ const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
 const DEBIAN_CARGO: &str = "/usr/bin/cargo";
 
 /// The project script that installs every cross toolchain (apt + pinned PyPI packages).
-pub const INSTALL_SCRIPT: &str = "scripts/install-cross.sh";
+pub const INSTALL_SCRIPT: &str = "scripts/install-tools.sh";
 
 /// The project-local venv holding zig and cargo-zigbuild.
 pub fn cross_venv() -> PathBuf {
