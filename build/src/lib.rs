@@ -2,9 +2,9 @@
 //!
 //! `cargo fmu <command>` (alias in `.cargo/config.toml`) runs `src/main.rs`, which hands
 //! off to the modules here:
-//! - [`model_description`], [`model_description_fmi3`]: the FMI 2.0 and FMI 3.0
-//!   modelDescription.xml from `trilayer_fmu::variables` (codegen);
-//! - [`readme`]: the README's generated variable table;
+//! - [`model_description`]: the FMI 2.0 and FMI 3.0 modelDescription.xml from
+//!   `trilayer_fmu::variables` (codegen);
+//! - [`variables_md`]: docs/variables.md, the generated variable table;
 //! - [`experiment`]: the default experiment and its reference result, computed by the
 //!   safe simulation core (no Python);
 //! - [`docs`]: documentation/index.html of the FMU;
@@ -12,6 +12,7 @@
 //! - [`platforms`]: the per-platform builds (linux64, win64, darwin64, aarch64-linux), their
 //!   toolchains and the checks of every binary;
 //! - [`venv`]: the project-local Python venv from the pinned locks in requirements/;
+//! - [`tools`]: the programs of scripts/tools.txt (what scripts/install-tools.sh installs);
 //! - [`commands`]: `codegen`, `package`, `demo`, `test`, `bench`.
 
 pub mod archive;
@@ -20,15 +21,22 @@ pub mod docs;
 pub mod experiment;
 pub mod log_categories;
 pub mod model_description;
-pub mod model_description_fmi3;
 pub mod platforms;
 pub mod process;
-pub mod readme;
+pub mod tools;
+pub mod variables_md;
 pub mod venv;
 
 use std::path::{Path, PathBuf};
 
 pub use trilayer_fmu::interface::MODEL_IDENTIFIER;
+
+/// An FMI version: where the two FMUs differ in shape, one function takes this.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fmi {
+    V2,
+    V3,
+}
 
 /// What went wrong in a build step; printed by `main` and turned into exit code 1.
 #[derive(Debug)]

@@ -14,14 +14,16 @@ commands:
   test-platforms [--no-wine-tests]
                     the platform steps of `test` alone: toolchains, package, the C driver
                     on linux64, win64 (Wine) and aarch64-linux (qemu), cargo test under Wine
-  package [--platforms linux64,win64,darwin64]
-                    build target/fmu/TrilayerActuator.fmu (by default for linux64, win64
-                    and darwin64), check every binary and validate the FMU with FMPy
+  package [--platforms linux64,win64,darwin64,aarch64-linux]
+                    build target/fmu/TrilayerActuator.fmu and TrilayerActuator-fmi3.fmu
+                    (by default for every platform) and check every binary; needs only
+                    cargo and the platforms' toolchains (no Python)
+  figures           draw build/assets/model.png and default_experiment.png anew (venv)
   inspect PLATFORM FILE
                     check a built library as `package` does (exports, stripping, linked
                     libraries; for darwin64 slices, install name, minimum macOS, signature)
-  codegen [--check] write (or check) the generated files: modelDescription.xml, the
-                    README's variable table, examples/trilayer_sweep/default_experiment.json
+  codegen [--check] write (or check) the generated files: both modelDescription.xml,
+                    docs/variables.md, examples/trilayer_sweep/default_experiment.json
   bench             cargo bench --bench simulation and the Python benchmarks
   venv              make .venv with every pinned lock of requirements/ (what `test` needs)
   install-tools     as root: what `test` installs with apt-get when it is missing (the
@@ -47,6 +49,7 @@ fn main() -> ExitCode {
             .and_then(|p| commands::package::package_platforms(&p))
             .map(|_| ()),
         ["demo"] => commands::demo(),
+        ["figures"] => commands::package::figures(),
         ["inspect", platform, file] => inspect(platform, file),
         ["test"] => commands::test::test(),
         ["test-platforms"] => fmu_build::platforms::testing::test_platforms(true),

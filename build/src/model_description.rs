@@ -1,21 +1,33 @@
-//! modelDescription.xml, generated from the variable table `trilayer_fmu::variables`.
+//! modelDescription.xml of the FMI 2.0 and of the FMI 3.0 FMU, generated from the one
+//! variable table `trilayer_fmu::variables`. Element order follows each version's xsd
+//! (docs/importers.md, item 8): CoSimulation, UnitDefinitions, LogCategories,
+//! DefaultExperiment, ModelVariables, ModelStructure. FMI 3.0 differs in shape only:
 //!
-//! Element order follows fmi2ModelDescription.xsd (docs/importers.md, item 8): CoSimulation,
-//! UnitDefinitions, LogCategories, DefaultExperiment, ModelVariables, ModelStructure.
+//! - `instantiationToken` in the FMI 2.0 GUID's place, `fmiVersion="3.0"`;
+//! - `<Float64>`, `<Int32>`, `<Boolean>` elements with the FMI 2.0 names (scalars; `v[3]` is
+//!   a legal FMI 3.0 name), and the independent variable `time` (value reference after the
+//!   table's last);
+//! - `<ModelStructure>` by value reference, not by index;
+//! - `<CoSimulation>` without `canInterpolateInputs` (FMI 3.0 has no input derivatives) and
+//!   the memory-management flags.
+//!
 //! The text is a pure function of the table and `trilayer_fmu::interface`, so the committed
-//! file can be drift-checked byte for byte (`cargo fmu codegen --check`).
+//! files are drift-checked byte for byte (`cargo fmu codegen --check`).
 
 use quick_xml::events::{BytesDecl, BytesText, Event};
 use quick_xml::Writer;
 use trilayer_fmu::interface::{
-    AUTHOR, CAPABILITIES, DEFAULT_EXPERIMENT, DESCRIPTION, MODEL_IDENTIFIER, VERSION,
+    fmi3_type_name, instantiation_token, time_value_reference, AUTHOR, CAPABILITIES,
+    DEFAULT_EXPERIMENT, DESCRIPTION, MODEL_IDENTIFIER, VERSION,
 };
-use trilayer_fmu::variables::{self, Causality, Initial, Start, VarType, Variable, UNITS};
+use trilayer_fmu::variables::{self, Causality, Initial, Slot, Start, VarType, Variable, UNITS};
 
 use crate::log_categories::LOG_CATEGORIES;
+use crate::Fmi;
 
-/// Path of the committed file, relative to the repository root.
-pub const PATH: &str = "modelDescription/modelDescription.xml";
+/// Paths of the committed files, relative to the repository root.
+pub const PATH_FMI2: &str = "modelDescription/modelDescription.xml";
+pub const PATH_FMI3: &str = "modelDescription/fmi3/modelDescription.xml";
 
 /// Fixed so that the file (and the FMU) is reproducible: the date of this interface
 /// revision. Change it together with the interface (the GUID changes by itself).
@@ -30,39 +42,62 @@ pub fn fmt_real(x: f64) -> String {
     }
 }
 
-/// The 1-based index of a variable in `<ModelVariables>` (value reference = position).
-fn index_of(v: &Variable) -> usize {
-    v.vr as usize + 1
-}
+type Attrs = Vec<(&'static str, String)>;
 
-pub type Attrs = Vec<(&'static str, String)>;
-
-pub fn empty(w: &mut Writer<Vec<u8>>, name: &str, attrs: &Attrs) -> std::io::Result<()> {
+fn empty(w: &mut Writer<Vec<u8>>, name: &str, attrs: &Attrs) -> std::io::Result<()> {
     w.create_element(name)
         .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
         .write_empty()?;
     Ok(())
 }
 
-pub fn comment(w: &mut Writer<Vec<u8>>, text: &str) -> std::io::Result<()> {
+fn comment(w: &mut Writer<Vec<u8>>, text: &str) -> std::io::Result<()> {
     w.write_event(Event::Comment(BytesText::from_escaped(text)))
 }
 
-fn type_element(v: &Variable) -> (&'static str, Attrs) {
-    let mut a: Attrs = Vec::new();
+/// min/max are f64 in the table; an Integer's must be written as xs:int.
+fn number_for(ty: VarType, x: f64) -> String {
+    match ty {
+        VarType::Integer => format!("{}", x as i64),
+        _ => fmt_real(x),
+    }
+}
+
+/// How `<ModelStructure>` names a variable: FMI 2.0 by its 1-based index in
+/// `<ModelVariables>` (value reference = position), FMI 3.0 by value reference.
+fn id(fmi: Fmi, v: &Variable) -> (&'static str, u32) {
+    match fmi {
+        Fmi::V2 => ("index", v.vr + 1),
+        Fmi::V3 => ("valueReference", v.vr),
+    }
+}
+
+/// The attributes of a variable, then those of its type (FMI 2.0's type element).
+fn variable_attrs(v: &Variable) -> (Attrs, Attrs) {
+    let mut a: Attrs = vec![
+        ("name", v.name.clone()),
+        ("valueReference", v.vr.to_string()),
+        ("description", v.description.clone()),
+        ("causality", v.causality.fmi_name().into()),
+        ("variability", v.variability.fmi_name().into()),
+    ];
+    if let Some(i) = v.initial {
+        a.push(("initial", i.fmi_name().into()));
+    }
+    let mut t: Attrs = Vec::new();
     if v.ty == VarType::Real {
         if let Some(u) = v.unit {
-            a.push(("unit", u.into()));
+            t.push(("unit", u.into()));
         }
         if let Some(du) = v.display_unit {
-            a.push(("displayUnit", du.into()));
+            t.push(("displayUnit", du.into()));
         }
     }
     if let Some(min) = v.min {
-        a.push(("min", number_for(v.ty, min)));
+        t.push(("min", number_for(v.ty, min)));
     }
     if let Some(max) = v.max {
-        a.push(("max", number_for(v.ty, max)));
+        t.push(("max", number_for(v.ty, max)));
     }
     if let Some(start) = v.start {
         let s = match start {
@@ -70,69 +105,75 @@ fn type_element(v: &Variable) -> (&'static str, Attrs) {
             Start::Integer(i) => i.to_string(),
             Start::Boolean(b) => b.to_string(),
         };
-        a.push(("start", s));
+        t.push(("start", s));
     }
-    (v.ty.fmi_name(), a)
+    (a, t)
 }
 
-/// min/max are f64 in the table; an Integer's must be written as xs:int.
-pub fn number_for(ty: VarType, x: f64) -> String {
-    match ty {
-        VarType::Integer => format!("{}", x as i64),
-        _ => fmt_real(x),
-    }
-}
-
-fn write_variables(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Result<()> {
-    for v in vars {
-        comment(w, &format!(" index {} ", index_of(v)))?;
-        let mut attrs: Attrs = vec![
-            ("name", v.name.clone()),
-            ("valueReference", v.vr.to_string()),
-            ("description", v.description.clone()),
-            ("causality", v.causality.fmi_name().into()),
-            ("variability", v.variability.fmi_name().into()),
+fn write_variables(w: &mut Writer<Vec<u8>>, fmi: Fmi, vars: &[Variable]) -> std::io::Result<()> {
+    if fmi == Fmi::V3 {
+        let time: Attrs = vec![
+            ("name", "time".into()),
+            ("valueReference", time_value_reference().to_string()),
+            ("description", "Simulation time".into()),
+            ("causality", "independent".into()),
+            ("variability", "continuous".into()),
+            ("unit", "s".into()),
         ];
-        if let Some(i) = v.initial {
-            attrs.push(("initial", i.fmi_name().into()));
+        empty(w, "Float64", &time)?;
+    }
+    for v in vars {
+        let (mut attrs, ty_attrs) = variable_attrs(v);
+        match fmi {
+            Fmi::V2 => {
+                comment(w, &format!(" index {} ", v.vr + 1))?;
+                w.create_element("ScalarVariable")
+                    .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
+                    .write_inner_content(|w| empty(w, v.ty.fmi_name(), &ty_attrs))?;
+            }
+            Fmi::V3 => {
+                attrs.extend(ty_attrs);
+                empty(w, fmi3_type_name(v.ty), &attrs)?;
+            }
         }
-        let (ty, ty_attrs) = type_element(v);
-        w.create_element("ScalarVariable")
-            .with_attributes(attrs.iter().map(|(k, v)| (*k, v.as_str())))
-            .write_inner_content(|w| empty(w, ty, &ty_attrs))?;
     }
     Ok(())
 }
 
-/// `dependencies` / `dependenciesKind` of an output at communication points: the inputs
-/// it depends on directly (feed-through), from the table's `depends_on_inputs`.
-fn output_dependencies(v: &Variable, vars: &[Variable]) -> Attrs {
-    let mut idx: Vec<usize> = v
+/// An output's `dependencies` / `dependenciesKind` at communication points: the inputs it
+/// depends on directly (feed-through), from the table's `depends_on_inputs`.
+fn output_dependencies(fmi: Fmi, v: &Variable, vars: &[Variable]) -> Attrs {
+    let mut ids: Vec<u32> = v
         .depends_on_inputs
         .iter()
         .filter_map(|inp| {
             vars.iter()
-                .find(|x| matches!(x.slot, variables::Slot::Input(i) if i == *inp))
-                .map(index_of)
+                .find(|x| matches!(x.slot, Slot::Input(i) if i == *inp))
+                .map(|x| id(fmi, x).1)
         })
         .collect();
-    idx.sort_unstable();
-    let deps: Vec<String> = idx.iter().map(usize::to_string).collect();
-    let kinds: Vec<&str> = idx.iter().map(|_| "dependent").collect();
+    ids.sort_unstable();
+    let deps: Vec<String> = ids.iter().map(u32::to_string).collect();
+    let kinds: Vec<&str> = ids.iter().map(|_| "dependent").collect();
+    let (key, own) = id(fmi, v);
     vec![
-        ("index", index_of(v).to_string()),
+        (key, own.to_string()),
         ("dependencies", deps.join(" ")),
         ("dependenciesKind", kinds.join(" ")),
     ]
 }
 
-fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io::Result<()> {
+fn write_model_structure(
+    w: &mut Writer<Vec<u8>>,
+    fmi: Fmi,
+    vars: &[Variable],
+) -> std::io::Result<()> {
     let outputs: Vec<&Variable> = vars
         .iter()
         .filter(|v| v.causality == Causality::Output)
         .collect();
     // FMI 2.0 §2.2.8: InitialUnknowns are the outputs with initial approx/calculated and the
-    // calculated parameters (no states in Co-Simulation), each once, sorted by index.
+    // calculated parameters (no states in Co-Simulation), each once, sorted; FMI 3.0 alike.
     let initial: Vec<&Variable> = vars
         .iter()
         .filter(|v| {
@@ -140,36 +181,46 @@ fn write_model_structure(w: &mut Writer<Vec<u8>>, vars: &[Variable]) -> std::io:
                 || v.causality == Causality::CalculatedParameter
         })
         .collect();
+    let write_outputs = |w: &mut Writer<Vec<u8>>, element: &str| -> std::io::Result<()> {
+        for v in &outputs {
+            empty(w, element, &output_dependencies(fmi, v, vars))?;
+        }
+        Ok(())
+    };
+    let write_initial = |w: &mut Writer<Vec<u8>>, element: &str| -> std::io::Result<()> {
+        for v in &initial {
+            let (key, own) = id(fmi, v);
+            let mut a: Attrs = vec![(key, own.to_string())];
+            if v.zero_at_start {
+                a.push(("dependencies", String::new()));
+                a.push(("dependenciesKind", String::new()));
+            }
+            empty(w, element, &a)?;
+        }
+        Ok(())
+    };
     w.create_element("ModelStructure")
-        .write_inner_content(|w| {
-            if !outputs.is_empty() {
-                w.create_element("Outputs").write_inner_content(|w| {
-                    for v in &outputs {
-                        empty(w, "Unknown", &output_dependencies(v, vars))?;
-                    }
-                    Ok(())
-                })?;
+        .write_inner_content(|w| match fmi {
+            Fmi::V2 => {
+                if !outputs.is_empty() {
+                    w.create_element("Outputs")
+                        .write_inner_content(|w| write_outputs(w, "Unknown"))?;
+                }
+                if !initial.is_empty() {
+                    w.create_element("InitialUnknowns")
+                        .write_inner_content(|w| write_initial(w, "Unknown"))?;
+                }
+                Ok(())
             }
-            if !initial.is_empty() {
-                w.create_element("InitialUnknowns")
-                    .write_inner_content(|w| {
-                        for v in &initial {
-                            let mut a: Attrs = vec![("index", index_of(v).to_string())];
-                            if v.zero_at_start {
-                                a.push(("dependencies", String::new()));
-                                a.push(("dependenciesKind", String::new()));
-                            }
-                            empty(w, "Unknown", &a)?;
-                        }
-                        Ok(())
-                    })?;
+            Fmi::V3 => {
+                write_outputs(w, "Output")?;
+                write_initial(w, "InitialUnknown")
             }
-            Ok(())
         })?;
     Ok(())
 }
 
-pub fn write_units(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+fn write_units(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     const BASE: [&str; 8] = ["kg", "m", "s", "A", "K", "mol", "cd", "rad"];
     w.create_element("UnitDefinitions")
         .write_inner_content(|w| {
@@ -197,17 +248,26 @@ pub fn write_units(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     Ok(())
 }
 
-fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+fn write_document(w: &mut Writer<Vec<u8>>, fmi: Fmi) -> std::io::Result<()> {
     let vars = variables::variables();
     w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
     comment(
         w,
         " generated by cargo fmu codegen from src/variables.rs, do not edit ",
     )?;
-    let root: Attrs = vec![
-        ("fmiVersion", "2.0".into()),
-        ("modelName", MODEL_IDENTIFIER.into()),
-        ("guid", variables::guid()),
+    let mut root: Attrs = match fmi {
+        Fmi::V2 => vec![
+            ("fmiVersion", "2.0".into()),
+            ("modelName", MODEL_IDENTIFIER.into()),
+            ("guid", variables::guid()),
+        ],
+        Fmi::V3 => vec![
+            ("fmiVersion", "3.0".into()),
+            ("modelName", MODEL_IDENTIFIER.into()),
+            ("instantiationToken", instantiation_token()),
+        ],
+    };
+    root.extend([
         ("description", DESCRIPTION.into()),
         ("author", AUTHOR.into()),
         ("version", VERSION.into()),
@@ -217,53 +277,65 @@ fn write_document(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
         ),
         ("generationDateAndTime", GENERATION_DATE_AND_TIME.into()),
         ("variableNamingConvention", "structured".into()),
-        ("numberOfEventIndicators", "0".into()),
-    ];
+    ]);
+    if fmi == Fmi::V2 {
+        root.push(("numberOfEventIndicators", "0".into()));
+    }
+    // The capability flags, from the one list; FMI 3.0 spells FMUState with a capital S,
+    // has no canInterpolateInputs and no memory-management functions.
+    let c = CAPABILITIES;
+    let flag = |b: bool| b.to_string();
+    let variable_step = (
+        "canHandleVariableCommunicationStepSize",
+        flag(c.can_handle_variable_communication_step_size),
+    );
+    let cs: Attrs = match fmi {
+        Fmi::V2 => vec![
+            ("modelIdentifier", MODEL_IDENTIFIER.into()),
+            variable_step,
+            ("canInterpolateInputs", flag(c.can_interpolate_inputs)),
+            (
+                "maxOutputDerivativeOrder",
+                c.max_output_derivative_order.to_string(),
+            ),
+            ("canGetAndSetFMUstate", flag(c.can_get_and_set_fmu_state)),
+            ("canSerializeFMUstate", flag(c.can_serialize_fmu_state)),
+            (
+                "canNotUseMemoryManagementFunctions",
+                flag(c.can_not_use_memory_management_functions),
+            ),
+            (
+                "providesDirectionalDerivative",
+                flag(c.provides_directional_derivative),
+            ),
+        ],
+        Fmi::V3 => vec![
+            ("modelIdentifier", MODEL_IDENTIFIER.into()),
+            variable_step,
+            ("canGetAndSetFMUState", flag(c.can_get_and_set_fmu_state)),
+            ("canSerializeFMUState", flag(c.can_serialize_fmu_state)),
+            (
+                "providesDirectionalDerivatives",
+                flag(c.provides_directional_derivative),
+            ),
+        ],
+    };
     w.create_element("fmiModelDescription")
         .with_attributes(root.iter().map(|(k, v)| (*k, v.as_str())))
         .write_inner_content(|w| {
-            let c = CAPABILITIES;
-            let cs: Attrs = vec![
-                ("modelIdentifier", MODEL_IDENTIFIER.into()),
-                (
-                    "canHandleVariableCommunicationStepSize",
-                    c.can_handle_variable_communication_step_size.to_string(),
-                ),
-                ("canInterpolateInputs", c.can_interpolate_inputs.to_string()),
-                (
-                    "maxOutputDerivativeOrder",
-                    c.max_output_derivative_order.to_string(),
-                ),
-                (
-                    "canGetAndSetFMUstate",
-                    c.can_get_and_set_fmu_state.to_string(),
-                ),
-                (
-                    "canSerializeFMUstate",
-                    c.can_serialize_fmu_state.to_string(),
-                ),
-                (
-                    "canNotUseMemoryManagementFunctions",
-                    c.can_not_use_memory_management_functions.to_string(),
-                ),
-                (
-                    "providesDirectionalDerivative",
-                    c.provides_directional_derivative.to_string(),
-                ),
-            ];
             empty(w, "CoSimulation", &cs)?;
             write_units(w)?;
             write_log_categories(w)?;
             write_default_experiment(w)?;
             w.create_element("ModelVariables")
-                .write_inner_content(|w| write_variables(w, vars))?;
-            write_model_structure(w, vars)
+                .write_inner_content(|w| write_variables(w, fmi, vars))?;
+            write_model_structure(w, fmi, vars)
         })?;
     Ok(())
 }
 
 /// `<LogCategories>`, the same in FMI 2.0 and 3.0.
-pub fn write_log_categories(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+fn write_log_categories(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     w.create_element("LogCategories").write_inner_content(|w| {
         for (name, description) in LOG_CATEGORIES {
             let a: Attrs = vec![
@@ -278,7 +350,7 @@ pub fn write_log_categories(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
 }
 
 /// `<DefaultExperiment>` from `DEFAULT_EXPERIMENT`, the same in FMI 2.0 and 3.0.
-pub fn write_default_experiment(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
+fn write_default_experiment(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> {
     let e = DEFAULT_EXPERIMENT;
     let de: Attrs = vec![
         ("startTime", fmt_real(e.start_time)),
@@ -289,19 +361,15 @@ pub fn write_default_experiment(w: &mut Writer<Vec<u8>>) -> std::io::Result<()> 
     empty(w, "DefaultExperiment", &de)
 }
 
-/// The text `write` produces: UTF-8, two-space indent, LF line ends, final newline.
-pub fn render(write: fn(&mut Writer<Vec<u8>>) -> std::io::Result<()>) -> String {
+/// The complete text of the modelDescription.xml of `fmi`: UTF-8, two-space indent, LF
+/// line ends, final newline.
+pub fn generate(fmi: Fmi) -> String {
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     // Writing into a Vec cannot fail; an error here would be a bug in the writer.
-    write(&mut w).expect("writing XML into memory");
+    write_document(&mut w, fmi).expect("writing XML into memory");
     let mut text = String::from_utf8(w.into_inner()).expect("quick-xml writes UTF-8");
     text.push('\n');
     text
-}
-
-/// The complete text of modelDescription.xml (UTF-8, LF line ends, final newline).
-pub fn generate() -> String {
-    render(write_document)
 }
 
 #[cfg(test)]
@@ -328,15 +396,15 @@ mod tests {
 
     #[test]
     fn reproducible_and_names_the_guid() {
-        let a = generate();
-        assert_eq!(a, generate());
+        let a = generate(Fmi::V2);
+        assert_eq!(a, generate(Fmi::V2));
         assert!(a.contains(&format!("guid=\"{}\"", variables::guid())));
         assert!(a.contains("generated by cargo fmu codegen"));
     }
 
     #[test]
     fn every_output_is_listed_once_with_matching_kinds() {
-        let xml = generate();
+        let xml = generate(Fmi::V2);
         let outputs = xml.split("<Outputs>").nth(1).unwrap();
         let outputs = outputs.split("</Outputs>").next().unwrap();
         let n_out = variables::variables()
@@ -354,6 +422,41 @@ mod tests {
         assert!(outputs.contains(&format!(
             "<Unknown index=\"{}\" dependencies=\"\" dependenciesKind=\"\"/>",
             th.vr + 1
+        )));
+    }
+
+    #[test]
+    fn every_variable_and_time_once_with_its_fmi3_type() {
+        let xml = generate(Fmi::V3);
+        let vars = variables::variables();
+        for v in vars {
+            let needle = format!(
+                "<{} name=\"{}\" valueReference=\"{}\"",
+                fmi3_type_name(v.ty),
+                v.name,
+                v.vr
+            );
+            assert_eq!(xml.matches(&needle).count(), 1, "{needle}");
+        }
+        assert!(xml.contains(&format!(
+            "<Float64 name=\"time\" valueReference=\"{}\"",
+            vars.len()
+        )));
+        assert!(!xml.contains("canInterpolateInputs"));
+        assert!(!xml.contains("ScalarVariable"));
+        let n_out = vars
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .count();
+        assert_eq!(xml.matches("<Output ").count(), n_out);
+        // The terminal current feeds through from U; the tip angle does not.
+        let (i, u) = (
+            variables::by_name("i").unwrap(),
+            variables::by_name("U").unwrap(),
+        );
+        assert!(xml.contains(&format!(
+            "<Output valueReference=\"{}\" dependencies=\"{}\" dependenciesKind=\"dependent\"/>",
+            i.vr, u.vr
         )));
     }
 }

@@ -5,10 +5,8 @@ pub mod test;
 
 use crate::platforms::Platform;
 use crate::process::{banner, cargo, run};
-use crate::{
-    experiment, model_description, model_description_fmi3, read_text, readme, repo_root, venv,
-    write_file, Error, Result,
-};
+use crate::{experiment, model_description, repo_root, variables_md, venv, write_file};
+use crate::{Error, Fmi, Result};
 use trilayer_fmu::interface::DEFAULT_EXPERIMENT;
 
 /// A short diff-ish description of how `old` differs from `new`: the first differing lines.
@@ -39,28 +37,22 @@ pub fn first_difference(old: &str, new: &str) -> String {
 }
 
 /// The generated files: (path relative to the root, expected contents).
-pub fn generated_files() -> Result<Vec<(&'static str, String)>> {
-    let root = repo_root();
-    let readme_text = read_text(&root.join(readme::PATH))?;
-    let readme_new = readme::with_table(&readme_text).ok_or_else(|| {
-        Error::Check(format!(
-            "README.md has no {} ... {} markers for the variable table",
-            readme::BEGIN,
-            readme::END
-        ))
-    })?;
-    Ok(vec![
-        (model_description::PATH, model_description::generate()),
+pub fn generated_files() -> Vec<(&'static str, String)> {
+    vec![
         (
-            model_description_fmi3::PATH,
-            model_description_fmi3::generate(),
+            model_description::PATH_FMI2,
+            model_description::generate(Fmi::V2),
         ),
-        (readme::PATH, readme_new),
+        (
+            model_description::PATH_FMI3,
+            model_description::generate(Fmi::V3),
+        ),
+        (variables_md::PATH, variables_md::generate()),
         (
             experiment::JSON_PATH,
             experiment::to_json(&DEFAULT_EXPERIMENT),
         ),
-    ])
+    ]
 }
 
 /// `cargo fmu codegen [--check]`: write the generated files, or (`check`) fail naming every
@@ -69,7 +61,7 @@ pub fn generated_files() -> Result<Vec<(&'static str, String)>> {
 pub fn codegen(check: bool) -> Result<()> {
     let root = repo_root();
     let mut stale = Vec::new();
-    for (rel, want) in generated_files()? {
+    for (rel, want) in generated_files() {
         let path = root.join(rel);
         let have = std::fs::read_to_string(&path).unwrap_or_default();
         if have == want {
@@ -101,13 +93,15 @@ pub fn demo() -> Result<()> {
     eprintln!(
         "demo: packaging {host} only (this machine); `cargo fmu package` builds linux64, win64 and darwin64"
     );
-    let fmu = package::package_platforms(&[host])?;
+    let fmus = package::package_platforms(&[host])?;
+    package::validate(&fmus)?;
+    let fmu = &fmus[0];
     let out = repo_root().join("out").join("demo");
     banner("running the default experiment through FMPy (build/py/demo.py)");
     run(venv::python()
         .arg(repo_root().join("build/py/demo.py"))
         .arg("--fmu")
-        .arg(&fmu)
+        .arg(fmu)
         .arg("--out")
         .arg(&out))
 }
@@ -119,7 +113,7 @@ pub fn bench() -> Result<()> {
         banner(&format!("cargo bench --bench {bench}"));
         run(cargo().args(["bench", "--bench", bench]))?;
     }
-    let fmu = package::package_platforms(&[Platform::host().unwrap_or(Platform::Linux64)])?;
+    let [fmu, _] = package::package_platforms(&[Platform::host().unwrap_or(Platform::Linux64)])?;
     venv::ensure_for(venv::FOR_EXAMPLES)?;
     banner("sweep benchmark: python -m trilayer_sweep bench (serial vs LocalCluster)");
     run(venv::python()

@@ -1,8 +1,10 @@
 //! `cargo fmu package [--platforms linux64,win64,darwin64,aarch64-linux]`: build the
 //! release cdylib of every platform (build/src/platforms/) once, check each binary, write
 //! target/fmu/TrilayerActuator.fmu (FMI 2.0) and target/fmu/TrilayerActuator-fmi3.fmu
-//! (FMI 3.0, the same libraries in the FMI 3.0 folders), then validate both with FMPy (zero
-//! problems, or it fails).
+//! (FMI 3.0, the same libraries in the FMI 3.0 folders) and read both back. Needs only
+//! cargo (and the platforms' toolchains): the icon and the documentation plot are committed
+//! in build/assets/ (`cargo fmu figures` draws them anew). [`validate`], FMPy's
+//! validate_fmu, runs in `demo` and `test`.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -14,7 +16,7 @@ use crate::archive::{self, Entry};
 use crate::experiment::{self, REFERENCE_ENTRY};
 use crate::platforms::{build, inspect, Platform};
 use crate::process::{banner, run, target_dir};
-use crate::{docs, model_description, model_description_fmi3, repo_root, venv, write_file};
+use crate::{docs, model_description, repo_root, venv, write_file, Fmi};
 use crate::{Error, Result, MODEL_IDENTIFIER};
 
 /// Where the FMU is written.
@@ -94,21 +96,26 @@ fn libraries(platforms: &[Platform]) -> Result<(Libraries, Vec<String>)> {
     Ok((entries, summary))
 }
 
+/// The FMU's icon (`model.png`) and the documentation plot of the default experiment,
+/// drawn by build/py/figures.py (`cargo fmu figures`) and committed.
+pub const ICON: &str = "build/assets/model.png";
+pub const PLOT: &str = "build/assets/default_experiment.png";
+
 /// `cargo fmu package`: every platform of both FMUs.
-pub fn package() -> Result<PathBuf> {
+pub fn package() -> Result<[PathBuf; 2]> {
     package_platforms(&Platform::ALL)
 }
 
-/// Package `platforms` and validate; returns the path of the .fmu.
-pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
+/// Package `platforms`; the paths of the FMI 2.0 and the FMI 3.0 FMU.
+pub fn package_platforms(platforms: &[Platform]) -> Result<[PathBuf; 2]> {
     let started = Instant::now();
     let root = repo_root();
     let (libraries, summary) = libraries(platforms)?;
 
     banner("the generated files are up to date (codegen --check)");
     super::codegen(true)?;
-    let md = model_description::generate();
-    let md3 = model_description_fmi3::generate();
+    let md = model_description::generate(Fmi::V2);
+    let md3 = model_description::generate(Fmi::V3);
 
     banner("reference result of the default experiment (safe core, no FMI)");
     let t0 = Instant::now();
@@ -124,20 +131,8 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
         reference.columns.len(),
         t0.elapsed().as_secs_f64()
     );
-    let staging = target_dir().join("fmu").join("staging");
-    let csv_path = staging.join("default_experiment.csv");
-    write_file(&csv_path, &csv)?;
-
-    let python = venv::ensure()?;
-    banner("documentation plot and model icon (build/py/figures.py)");
-    run(venv::python()
-        .arg(root.join("build/py/figures.py"))
-        .arg("--reference")
-        .arg(&csv_path)
-        .arg("--out-dir")
-        .arg(&staging))?;
-    let plot = read_bytes(&staging.join("default_experiment.png"))?;
-    let icon = read_bytes(&staging.join("model.png"))?;
+    let plot = read_bytes(&root.join(PLOT))?;
+    let icon = read_bytes(&root.join(ICON))?;
     let folders: Vec<Platform> = platforms.to_vec();
     let html3 = docs::index_html_fmi3(
         &DEFAULT_EXPERIMENT,
@@ -191,8 +186,8 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
     entries3.extend(libraries.fmi3);
     let fmu3 = fmu3_path();
     archive::write_fmu(&fmu3, &entries3)?;
-    check_and_validate(&root, &python, &fmu, &entries)?;
-    check_and_validate(&root, &python, &fmu3, &entries3)?;
+    archive::verify(&read_bytes(&fmu)?, &entries)?;
+    archive::verify(&read_bytes(&fmu3)?, &entries3)?;
 
     let size = read_bytes(&fmu)?.len() as f64 / 1e6;
     let size3 = read_bytes(&fmu3)?.len() as f64 / 1e6;
@@ -205,30 +200,51 @@ pub fn package_platforms(platforms: &[Platform]) -> Result<PathBuf> {
         fmu3.display(),
         started.elapsed().as_secs_f64()
     );
-    Ok(fmu)
+    Ok([fmu, fmu3])
 }
 
-/// The zip read back (the entries written, store/deflate, no zip64) and FMPy's
-/// validate_fmu (zero problems) for one FMU.
-fn check_and_validate(
-    root: &std::path::Path,
-    python: &std::path::Path,
-    fmu: &std::path::Path,
-    entries: &[Entry],
-) -> Result<()> {
-    banner(&format!(
-        "checking the zip layout and validating {} with FMPy (fmpy.validate_fmu)",
-        fmu.display()
-    ));
-    archive::verify(&read_bytes(fmu)?, entries)?;
-    run(std::process::Command::new(python)
-        .current_dir(root)
-        .arg(root.join("build/py/validate.py"))
-        .arg(fmu))
-    .map_err(|e| {
-        Error::Check(format!(
-            "FMPy's validation of {} failed: {e}",
+/// FMPy's validate_fmu (zero problems, or it fails) on each of `fmus`.
+pub fn validate(fmus: &[PathBuf]) -> Result<()> {
+    let python = venv::ensure()?;
+    let root = repo_root();
+    for fmu in fmus {
+        banner(&format!(
+            "validating {} with FMPy (fmpy.validate_fmu)",
             fmu.display()
-        ))
-    })
+        ));
+        run(std::process::Command::new(&python)
+            .current_dir(&root)
+            .arg(root.join("build/py/validate.py"))
+            .arg(fmu))
+        .map_err(|e| {
+            Error::Check(format!(
+                "FMPy's validation of {} failed: {e}",
+                fmu.display()
+            ))
+        })?;
+    }
+    Ok(())
+}
+
+/// `cargo fmu figures`: draw the committed icon and documentation plot anew from the
+/// reference result of the default experiment (build/py/figures.py, in the venv).
+pub fn figures() -> Result<()> {
+    let root = repo_root();
+    let reference = experiment::reference_result(&DEFAULT_EXPERIMENT)
+        .map_err(|e| Error::Check(format!("the default experiment failed: {e}")))?;
+    let staging = target_dir().join("fmu").join("staging");
+    let csv = staging.join("default_experiment.csv");
+    write_file(&csv, reference.to_csv())?;
+    venv::ensure()?;
+    run(venv::python()
+        .arg(root.join("build/py/figures.py"))
+        .arg("--reference")
+        .arg(&csv)
+        .arg("--out-dir")
+        .arg(&staging))?;
+    for (name, to) in [("default_experiment.png", PLOT), ("model.png", ICON)] {
+        write_file(&root.join(to), read_bytes(&staging.join(name))?)?;
+        eprintln!("    {to}: written");
+    }
+    Ok(())
 }

@@ -1,58 +1,21 @@
-//! `cargo fmu test`: every check, in order, stopping at the first failure. Each step says
-//! what it runs and how long it took; a step that cannot run here (a tool is missing) is
-//! skipped with the one line that installs the tool, and the summary counts it as skipped,
-//! never as passed.
+//! `cargo fmu test`: the steps of [`STEPS`], in order, stopping at the first failure. Each
+//! step names what it needs; a step whose need is missing here is skipped with the line
+//! that installs it, and the summary counts it as skipped, never as passed.
 //!
-//! 1. `cargo fmt --all -- --check`
-//! 2. `cargo clippy --workspace --all-targets -- -D warnings`
-//! 3. `cargo doc --no-deps -p trilayer-fmu` with `RUSTDOCFLAGS=-D warnings` (every public
-//!    item documented; the dev profile, reusing clippy's checked dependencies)
-//! 4. `cargo test --profile opt --workspace`: optimized (the physics tests integrate stiff
-//!    systems) without fat LTO (Cargo.toml's `opt` profile, the one `cargo fmu` itself runs
-//!    in, so nothing is rebuilt between the tool, the tests and `package`)
-//! 5. `scripts/valgrind.sh 20`: memcheck of 20 instantiate … free cycles through the C ABI
-//!    (reuses the test binary of step 4)
-//! 6. `codegen --check`
-//! 7. the Python venv: requirements/package.txt, examples.txt and test.txt, and the editable
-//!    `examples/` package (downloads once; nothing while the stamps match)
-//! 8. `ruff check` and `ruff format --check` of the Python code
-//! 9. the cross toolchains of every platform (scripts/install-tools.sh when missing, as
-//!    root; otherwise the platform is skipped with one line, never with CI=true)
-//! 10. `package`: the FMI 2.0 FMU (linux64, win64, darwin64) and the FMI 3.0 FMU (those and
-//!     aarch64-linux, darwin as two slices) from the same libraries, each validated by FMPy
-//! 11. the C drivers (tests/c_driver, FMI 2.0 and FMI 3.0) on linux64, win64 under Wine and
-//!     aarch64-linux under qemu-user, outputs compared bit for bit across platforms and
-//!     across the two FMI versions
-//! 12. `cargo test` built for Windows, run under Wine (built in the background, at low
-//!     priority, from the start of step 10 on)
-//! 13. documentation/index.html rendered in headless Chromium (tests/browser/)
-//! 14. pytest tests/fmpy: FMPy (both FMUs), fmutool -check and ecospy (both FMUs), the
-//!     compliance-checker loop, libcosimpy, the independent
-//!     reference model, the README's Python blocks, the paper examples in `--quick` mode and a
-//!     four-run sweep on a two-worker Dask LocalCluster
-//!
-//! Before step 1 the installs that download start in the background (`cargo fmu venv`,
-//! and as root `cargo fmu install-tools` when something is missing): steps 7, 9, 13 and 14
-//! wait for them. A step's time is its wall time and the CPU time of the processes that
-//! ended in it.
-//!
-//! A new step is one `steps.push(Step::run(...))` (or `Step::skip(...)`) in [`test()`].
+//! Before the first step the installs that download start in the background (`cargo fmu
+//! venv`, and as root `cargo fmu install-tools` when a tool of scripts/tools.txt is
+//! missing); a step that needs one waits for it. A step's time is its wall time and the CPU
+//! time of the processes that ended in it.
 
-use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::time::Instant;
-
-use std::cell::RefCell;
 
 use super::{codegen, package};
 use crate::platforms::{testing, Platform};
 use crate::process::{
     available, banner, cargo, children_cpu_seconds, code, run, seconds, status, Background,
 };
-use crate::{repo_root, venv, Error, Result};
-
-/// pytest's exit code when it collected no tests.
-const PYTEST_NO_TESTS: i32 = 5;
+use crate::{repo_root, tools, venv, Error, Result};
 
 /// The Python code `ruff` checks (paths relative to the root).
 pub const PYTHON_DIRS: &[&str] = &[
@@ -63,7 +26,205 @@ pub const PYTHON_DIRS: &[&str] = &[
     "tests/browser",
 ];
 
-fn pytest(dir: &Path, fmu: &Path, env: &[(&str, &Path)]) -> Result<()> {
+/// What a step needs before it can run; when it is missing, the step is skipped.
+#[derive(Clone, Copy)]
+enum Need {
+    /// A cargo subcommand (a rustup component) and the command that installs it.
+    Cargo(&'static str, &'static str),
+    /// A tool of scripts/tools.txt, by package: waits for the background install first.
+    Tool(&'static str),
+    /// A platform the toolchain step found buildable and testable here.
+    Platform(Platform),
+}
+
+/// One step of the test command.
+struct Step {
+    name: &'static str,
+    needs: &'static [Need],
+    run: fn(&mut State) -> Result<()>,
+}
+
+/// What the steps share: the background jobs and the platforms found.
+struct State {
+    venv_job: Option<Background>,
+    tools_job: Option<Background>,
+    /// `cargo test --no-run` for Windows, started by the package step.
+    wine_build: Option<Background>,
+    prepared: testing::Prepared,
+}
+
+const STEPS: &[Step] = &[
+    Step {
+        name: "cargo fmt --check",
+        needs: &[Need::Cargo("fmt", "rustup component add rustfmt")],
+        run: |_| run(cargo().args(["fmt", "--all", "--", "--check"])),
+    },
+    Step {
+        name: "cargo clippy",
+        needs: &[Need::Cargo("clippy", "rustup component add clippy")],
+        run: |_| {
+            run(cargo().args([
+                "clippy",
+                "--workspace",
+                "--all-targets",
+                "--",
+                "-D",
+                "warnings",
+            ]))
+        },
+    },
+    // Every public item documented, no broken intra-doc link; the dev profile of the
+    // clippy step, whose checked dependencies rustdoc reuses.
+    Step {
+        name: "cargo doc",
+        needs: &[],
+        run: |_| {
+            run(cargo().env("RUSTDOCFLAGS", "-D warnings").args([
+                "doc",
+                "--no-deps",
+                "-p",
+                "trilayer-fmu",
+            ]))
+        },
+    },
+    // The `opt` profile: optimized, no fat LTO; the one `cargo fmu` itself runs in.
+    Step {
+        name: "cargo test",
+        needs: &[],
+        run: |_| run(cargo().args(["test", "--profile", "opt", "--workspace"])),
+    },
+    Step {
+        name: "codegen --check",
+        needs: &[],
+        run: |_| codegen(true),
+    },
+    Step {
+        name: "python venv",
+        needs: &[],
+        run: |s| {
+            wait(&mut s.venv_job);
+            venv::ensure_for(venv::FOR_TEST).map(|_| ())
+        },
+    },
+    Step {
+        name: "ruff check, ruff format --check",
+        needs: &[],
+        run: |_| ruff(),
+    },
+    // Installs nothing itself unless the background install failed (as root: the script
+    // runs again and names what is missing); without root a platform that cannot be
+    // built is skipped (never with CI=true).
+    Step {
+        name: "tools and cross toolchains",
+        needs: &[],
+        run: |s| {
+            wait(&mut s.tools_job);
+            s.prepared = testing::prepare()?;
+            Ok(())
+        },
+    },
+    // 20 instantiate … free cycles through the C ABI; reuses the test binary of `cargo test`.
+    Step {
+        name: "valgrind memcheck (20 cycles)",
+        needs: &[Need::Tool("valgrind")],
+        run: |_| {
+            run(Command::new("bash")
+                .arg(repo_root().join("scripts/valgrind.sh"))
+                .arg("20"))
+        },
+    },
+    Step {
+        name: "package and validate",
+        needs: &[],
+        run: |s| {
+            if s.prepared.platforms.contains(&Platform::Win64) {
+                // At low priority, beside the package builds (testing.rs).
+                s.wine_build = testing::spawn_wine_test_build()
+                    .map_err(|e| eprintln!("    the Wine tests' build did not start: {e}"))
+                    .ok();
+            }
+            let fmus = package::package_platforms(&s.prepared.platforms)?;
+            package::validate(&fmus)
+        },
+    },
+    Step {
+        name: "C driver on every platform",
+        needs: &[],
+        run: |s| testing::run_drivers(&s.prepared),
+    },
+    Step {
+        name: "cargo test under Wine",
+        needs: &[Need::Platform(Platform::Win64)],
+        run: |s| {
+            wait(&mut s.wine_build);
+            testing::wine_cargo_test()
+        },
+    },
+    Step {
+        name: "documentation in headless Chromium",
+        needs: &[Need::Tool("chromium")],
+        run: |_| {
+            let chromium = crate::platforms::toolchain::find_program(&["chromium"])
+                .ok_or_else(|| Error::Check("chromium is not on PATH".into()))?;
+            pytest(
+                "tests/browser",
+                &[("TRILAYER_CHROMIUM", chromium.display().to_string())],
+            )
+        },
+    },
+    // FMPy (both FMUs), fmutool and ecospy, the compliance-checker loop, libcosimpy, the
+    // independent reference model, the README's Python blocks, the paper examples in
+    // --quick mode and a four-run sweep on a two-worker Dask LocalCluster.
+    Step {
+        name: "pytest tests/fmpy",
+        needs: &[],
+        run: |s| {
+            wait(&mut s.tools_job);
+            if !tools::runs("libtbb12") {
+                return Err(Error::Check(tools::missing("libtbb12")));
+            }
+            let names =
+                |ps: Vec<Platform>| ps.iter().map(|p| p.name()).collect::<Vec<_>>().join(",");
+            let fmi2 = names(s.prepared.fmu_platforms());
+            let fmi3 = names(s.prepared.platforms.clone());
+            pytest(
+                "tests/fmpy",
+                &[
+                    ("TRILAYER_FMU_PLATFORMS", fmi2),
+                    ("TRILAYER_FMU3_PLATFORMS", fmi3),
+                ],
+            )
+        },
+    },
+];
+
+/// Wait for a background job; its failure is printed, not returned (the step's own
+/// install runs next and says what is wrong).
+fn wait(job: &mut Option<Background>) {
+    if let Some(b) = job.take() {
+        if let Err(e) = b.join() {
+            eprintln!("    the background install failed ({e}); trying again here");
+        }
+    }
+}
+
+fn ruff() -> Result<()> {
+    let ruff = venv::Venv::project().dir.join("bin").join("ruff");
+    let root = repo_root();
+    run(Command::new(&ruff)
+        .arg("check")
+        .args(PYTHON_DIRS)
+        .current_dir(&root))?;
+    run(Command::new(&ruff)
+        .args(["format", "--check"])
+        .args(PYTHON_DIRS)
+        .current_dir(&root))
+    .map_err(|e| Error::Check(format!("{e}\n    run `.venv/bin/ruff format` and commit")))
+}
+
+/// pytest on `dir` (relative to the root), with the FMU of `package` and `env`.
+fn pytest(dir: &str, env: &[(&str, String)]) -> Result<()> {
+    const NO_TESTS: i32 = 5;
     let mut c = venv::python();
     // --durations: the slowest tests, so that a CI log shows where pytest's time goes.
     c.args([
@@ -74,337 +235,81 @@ fn pytest(dir: &Path, fmu: &Path, env: &[(&str, &Path)]) -> Result<()> {
         "no:cacheprovider",
         "--durations=12",
     ])
-    .arg(dir)
-    .env("TRILAYER_FMU", fmu);
-    for (k, v) in env {
-        c.env(k, v);
-    }
+    .arg(repo_root().join(dir))
+    .env("TRILAYER_FMU", package::fmu_path())
+    .envs(env.iter().map(|(k, v)| (k, v)));
     let st = status(&mut c)?;
     match st.code() {
         Some(0) => Ok(()),
-        Some(PYTEST_NO_TESTS) => Err(Error::Check(format!(
-            "pytest collected no tests in {} (it must hold tests)",
-            dir.display()
-        ))),
+        Some(NO_TESTS) => Err(Error::Check(format!("pytest collected no tests in {dir}"))),
         _ => Err(Error::Command {
-            what: format!("pytest {}", dir.display()),
+            what: format!("pytest {dir}"),
             detail: format!("exit status {}", code(st)),
         }),
     }
 }
 
-/// What a step that did not fail did.
-pub enum Ran {
-    Done,
-    /// It found it cannot run here; why, ending with the command that installs what is
-    /// missing.
-    Skipped(String),
-}
-
-type Action<'a> = Box<dyn FnOnce() -> Result<Ran> + 'a>;
-
-/// One step: a name and what it does, or why it cannot run here.
-pub struct Step<'a> {
-    pub name: &'static str,
-    pub action: std::result::Result<Action<'a>, String>,
-}
-
-impl<'a> Step<'a> {
-    pub fn run(name: &'static str, f: impl FnOnce() -> Result<()> + 'a) -> Step<'a> {
-        Step {
-            name,
-            action: Ok(Box::new(move || f().map(|()| Ran::Done))),
+/// Why `need` is not met here, if it is not.
+fn unmet(need: Need, state: &mut State) -> Option<String> {
+    match need {
+        Need::Cargo(sub, install) => (!available("cargo", &[sub, "--version"]))
+            .then(|| format!("cargo {sub} is not installed: {install}")),
+        Need::Tool(package) => {
+            wait(&mut state.tools_job);
+            (!tools::runs(package)).then(|| tools::missing(package))
         }
-    }
-
-    /// A step that may find out only when it starts that it cannot run.
-    pub fn run_or_skip(name: &'static str, f: impl FnOnce() -> Result<Ran> + 'a) -> Step<'a> {
-        Step {
-            name,
-            action: Ok(Box::new(f)),
-        }
-    }
-
-    /// A step that cannot run here; `why` ends with the command that installs what is
-    /// missing.
-    pub fn skip(name: &'static str, why: impl Into<String>) -> Step<'a> {
-        let why = why.into();
-        eprintln!("    {name}: skipped ({why})");
-        Step {
-            name,
-            action: Err(why),
-        }
-    }
-}
-
-/// The first of `names` on PATH.
-fn which(names: &[&str]) -> Option<PathBuf> {
-    crate::platforms::toolchain::find_program(names)
-}
-
-const INSTALL: &str = "sudo bash scripts/install-tools.sh";
-
-/// Headless Chromium for the documentation check, or why it is missing.
-fn chromium() -> std::result::Result<PathBuf, String> {
-    which(&["chromium", "chromium-browser"]).ok_or_else(|| {
-        format!("chromium is not installed: {INSTALL} (or apt-get install chromium)")
-    })
-}
-
-/// ecospy's engine links Intel TBB (`libtbb.so.12`, Debian's libtbb12).
-fn libtbb() -> std::result::Result<(), String> {
-    let present = [
-        "/usr/lib/x86_64-linux-gnu/libtbb.so.12",
-        "/usr/lib/libtbb.so.12",
-    ]
-    .iter()
-    .any(|p| Path::new(p).is_file());
-    if present {
-        Ok(())
-    } else {
-        Err(format!(
-            "libtbb12 (for ecospy) is not installed: {INSTALL} (or apt-get install libtbb12)"
-        ))
+        Need::Platform(p) => (!state.prepared.platforms.contains(&p))
+            .then(|| format!("{p} cannot be built or tested here: see the toolchain step")),
     }
 }
 
 /// `cargo fmu install-tools`: as root, `bash scripts/install-tools.sh` when a tool of
-/// scripts/tools.txt is missing (the cross toolchains, valgrind, Chromium, libtbb12); it
-/// checks afterwards that every one runs. Without root it installs nothing.
+/// scripts/tools.txt is missing; it checks afterwards that every one runs.
 pub fn install_tools() -> Result<()> {
     testing::install_tools()
 }
 
-/// Would [`install_tools`] install anything here?
-fn tools_to_install() -> bool {
-    testing::can_install_missing()
-}
-
-/// The installs that wait on the network (pip's and apt-get's downloads), started before
-/// the first step so that they run while the Rust steps keep both cores busy; each step
-/// that needs one waits for it, prints its output and then does its own install as
-/// before (which finds everything in place; or, if the background one failed, fails
-/// itself with the message).
-struct Prefetch {
-    venv: RefCell<Option<Background>>,
-    tools: RefCell<Option<Background>>,
-}
-
-impl Prefetch {
-    fn start() -> Prefetch {
-        let log_dir = crate::process::target_dir().join("fmu-test");
-        let own = std::env::current_exe();
-        let spawn = |arg: &str| -> Option<Background> {
-            let exe = own.as_ref().ok()?;
-            Background::spawn(
-                Command::new(exe).arg(arg).current_dir(repo_root()),
-                log_dir.join(format!("{arg}.log")),
-            )
-            .map_err(|e| eprintln!("    {arg} could not start in the background: {e}"))
-            .ok()
-        };
-        banner("installs that download, started in the background");
-        let venv = spawn("venv");
-        let tools = if tools_to_install() {
-            spawn("install-tools")
-        } else {
-            None
-        };
-        Prefetch {
-            venv: RefCell::new(venv),
-            tools: RefCell::new(tools),
-        }
-    }
-
-    /// Wait for one; its failure is printed, not returned (the step's own install runs next
-    /// and says what is wrong).
-    fn wait(job: &RefCell<Option<Background>>) {
-        if let Some(b) = job.borrow_mut().take() {
-            if let Err(e) = b.join() {
-                eprintln!("    the background install failed ({e}); trying again here");
-            }
-        }
-    }
+/// Start an installing `cargo fmu ARG` in the background, its output to a log.
+fn spawn(arg: &str) -> Option<Background> {
+    let exe = std::env::current_exe().ok()?;
+    let log = crate::process::target_dir()
+        .join("fmu-test")
+        .join(format!("{arg}.log"));
+    Background::spawn(Command::new(exe).arg(arg).current_dir(repo_root()), log)
+        .map_err(|e| eprintln!("    {arg} could not start in the background: {e}"))
+        .ok()
 }
 
 pub fn test() -> Result<()> {
-    let root = repo_root();
     let started = Instant::now();
-    let fmu = package::fmu_path();
-    let fmpy_dir = root.join("tests/fmpy");
-    let browser_dir = root.join("tests/browser");
-    let has = |tool: &str| available("cargo", &[tool, "--version"]);
-    let prepared = RefCell::new(testing::Prepared::default());
-    let prefetch = Prefetch::start();
-    // `cargo test --no-run` for Windows, started by the package step (testing.rs).
-    let wine_build = RefCell::new(None);
-    let mut steps: Vec<Step> = Vec::new();
-
-    steps.push(if has("fmt") {
-        Step::run("cargo fmt --check", || {
-            run(cargo().args(["fmt", "--all", "--", "--check"]))
-        })
-    } else {
-        Step::skip(
-            "cargo fmt --check",
-            "rustfmt is not installed: rustup component add rustfmt",
-        )
-    });
-    steps.push(if has("clippy") {
-        Step::run("cargo clippy", || {
-            run(cargo().args([
-                "clippy",
-                "--workspace",
-                "--all-targets",
-                "--",
-                "-D",
-                "warnings",
-            ]))
-        })
-    } else {
-        Step::skip(
-            "cargo clippy",
-            "clippy is not installed: rustup component add clippy",
-        )
-    });
-    // The FMU crate's rustdoc: every public item documented (`#![warn(missing_docs)]`), no
-    // broken or private intra-doc link. Only the crate itself, in the dev profile of the
-    // clippy step: rustdoc needs the dependencies checked (metadata only), and those of
-    // clippy's `cargo check` serve (in the tests' `opt` profile it checked them all again,
-    // 54 s on a fresh target).
-    steps.push(Step::run("cargo doc", || {
-        run(cargo().env("RUSTDOCFLAGS", "-D warnings").args([
-            "doc",
-            "--no-deps",
-            "-p",
-            "trilayer-fmu",
-        ]))
-    }));
-    steps.push(Step::run("cargo test", || {
-        run(cargo().args(["test", "--profile", "opt", "--workspace"]))
-    }));
-    steps.push(Step::run("codegen --check", || codegen(true)));
-    steps.push(Step::run("python venv", || {
-        Prefetch::wait(&prefetch.venv);
-        venv::ensure_for(venv::FOR_TEST).map(|_| ())
-    }));
-    let ruff_root = root.clone();
-    steps.push(Step::run("ruff check, ruff format --check", move || {
-        let ruff = venv::Venv::project().dir.join("bin").join("ruff");
-        run(Command::new(&ruff)
-            .arg("check")
-            .args(PYTHON_DIRS)
-            .current_dir(&ruff_root))?;
-        run(Command::new(&ruff)
-            .args(["format", "--check"])
-            .args(PYTHON_DIRS)
-            .current_dir(&ruff_root))
-        .map_err(|e| Error::Check(format!("{e}\n    run `.venv/bin/ruff format` and commit")))
-    }));
-    steps.push(Step::run("cross toolchains", || {
-        Prefetch::wait(&prefetch.tools);
-        *prepared.borrow_mut() = testing::prepare()?;
-        Ok(())
-    }));
-    let script = root.join("scripts/valgrind.sh");
-    steps.push(Step::run_or_skip(
-        "valgrind memcheck (20 cycles)",
-        move || {
-            if available("valgrind", &["--version"]) {
-                run(Command::new("bash").arg(&script).arg("20")).map(|()| Ran::Done)
-            } else {
-                Ok(Ran::Skipped(format!(
-                    "valgrind is not installed: {INSTALL} (or apt-get install valgrind)"
-                )))
-            }
-        },
-    ));
-    steps.push(Step::run("package", || {
-        if prepared.borrow().platforms.contains(&Platform::Win64) {
-            *wine_build.borrow_mut() = testing::spawn_wine_test_build()
-                .map_err(|e| eprintln!("    the Wine tests' build did not start: {e}"))
-                .ok();
-        }
-        package::package_platforms(&prepared.borrow().packaged_platforms()).map(|_| ())
-    }));
-    steps.push(Step::run("C driver on every platform", || {
-        testing::run_drivers(&prepared.borrow())
-    }));
-    steps.push(Step::run_or_skip("cargo test under Wine", || {
-        if prepared.borrow().platforms.contains(&Platform::Win64) {
-            Prefetch::wait(&wine_build);
-            testing::wine_cargo_test().map(|()| Ran::Done)
-        } else {
-            Ok(Ran::Skipped(
-                "win64 toolchain missing: see the cross toolchains step".into(),
-            ))
-        }
-    }));
-    steps.push(Step::run_or_skip(
-        "documentation in headless Chromium",
-        || {
-            Prefetch::wait(&prefetch.tools);
-            match chromium() {
-                Ok(chrome) => pytest(&browser_dir, &fmu, &[("TRILAYER_CHROMIUM", &chrome)])
-                    .map(|()| Ran::Done),
-                Err(why) => Ok(Ran::Skipped(why)),
-            }
-        },
-    ));
-    steps.push(Step::run("pytest tests/fmpy", || {
-        Prefetch::wait(&prefetch.tools);
-        libtbb().map_err(Error::Check)?;
-        let names: Vec<&str> = prepared
-            .borrow()
-            .fmu_platforms()
-            .iter()
-            .map(|p| p.name())
-            .collect();
-        let names = names.join(",");
-        let names3: Vec<&str> = prepared
-            .borrow()
-            .packaged_platforms()
-            .iter()
-            .map(|p| p.name())
-            .collect();
-        let names3 = names3.join(",");
-        pytest(
-            &fmpy_dir,
-            &fmu,
-            &[
-                ("TRILAYER_FMU_PLATFORMS", Path::new(&names)),
-                ("TRILAYER_FMU3_PLATFORMS", Path::new(&names3)),
-            ],
-        )
-    }));
-
-    let total = steps.len();
-    let mut times = Vec::new();
-    let mut skipped = Vec::new();
-    for step in steps {
-        let name = step.name;
-        let action = match step.action {
-            Ok(a) => a,
-            Err(why) => {
-                skipped.push(format!("{name} skipped: {why}"));
-                continue;
-            }
-        };
+    banner("installs that download, started in the background");
+    let mut state = State {
+        venv_job: spawn("venv"),
+        tools_job: testing::can_install_missing()
+            .then(|| spawn("install-tools"))
+            .flatten(),
+        wine_build: None,
+        prepared: testing::Prepared::default(),
+    };
+    let mut times: Vec<(&str, f64, Option<f64>)> = Vec::new();
+    let mut skipped: Vec<String> = Vec::new();
+    for (k, step) in STEPS.iter().enumerate() {
         banner(&format!(
-            "test step {}/{total}: {name}",
-            times.len() + skipped.len() + 1
+            "test step {}/{}: {}",
+            k + 1,
+            STEPS.len(),
+            step.name
         ));
-        let t0 = Instant::now();
-        let cpu0 = children_cpu_seconds();
-        let r = action();
-        if let Ok(Ran::Skipped(why)) = &r {
+        if let Some(why) = step.needs.iter().find_map(|&n| unmet(n, &mut state)) {
             eprintln!("    skipped: {why}");
-            skipped.push(format!("{name} skipped: {why}"));
+            skipped.push(format!("{} skipped: {why}", step.name));
             continue;
         }
+        let (t0, cpu0) = (Instant::now(), children_cpu_seconds());
+        let result = (step.run)(&mut state);
         let cpu = cpu0.zip(children_cpu_seconds()).map(|(a, b)| b - a);
-        times.push((name, t0.elapsed().as_secs_f64(), cpu));
-        if let Err(e) = r {
+        times.push((step.name, t0.elapsed().as_secs_f64(), cpu));
+        if let Err(e) = result {
             report(&times, &skipped);
             // the plain closing line CI reads: test steps, not individual tests
             println!(
@@ -412,20 +317,25 @@ pub fn test() -> Result<()> {
                 times.len() - 1,
                 skipped.len()
             );
-            return Err(Error::Check(format!("test step `{name}` failed: {e}")));
+            return Err(Error::Check(format!(
+                "test step `{}` failed: {e}",
+                step.name
+            )));
         }
     }
-    if let Some(line) = prepared.borrow().skipped_line() {
-        skipped.push(line);
-    }
+    skipped.extend(state.prepared.skipped_line());
     report(&times, &skipped);
     let elapsed = seconds(started.elapsed());
     if skipped.is_empty() {
-        eprintln!("\nall {total} test steps ran and passed in {elapsed} s");
+        eprintln!(
+            "\nall {} test steps ran and passed in {elapsed} s",
+            STEPS.len()
+        );
     } else {
         eprintln!(
-            "\n{} of {total} test steps ran and passed in {elapsed} s; {}",
+            "\n{} of {} test steps ran and passed in {elapsed} s; {}",
             times.len(),
+            STEPS.len(),
             skipped.join("; ")
         );
     }
@@ -437,9 +347,8 @@ pub fn test() -> Result<()> {
     Ok(())
 }
 
-/// Print the wall time of every step run so far, and the skipped ones; beside it the CPU
-/// time (user + system) of the processes that ended during the step, a background install
-/// counted in the step that waited for it.
+/// The wall time of every step run so far and, beside it, the CPU time (user + system) of
+/// the processes that ended during the step; then the skipped ones.
 fn report(times: &[(&str, f64, Option<f64>)], skipped: &[String]) {
     eprintln!("\nstep times (wall, and CPU of the processes that ended in the step):");
     for (name, t, cpu) in times {
@@ -450,5 +359,29 @@ fn report(times: &[(&str, f64, Option<f64>)], skipped: &[String]) {
     }
     for s in skipped {
         eprintln!("    skipped    {s}");
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_tool_a_step_needs_is_in_the_tools_list() {
+        for step in STEPS {
+            for need in step.needs {
+                if let Need::Tool(p) = need {
+                    assert!(tools::rows().any(|(q, _, _)| q == *p), "{}: {p}", step.name);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn step_names_are_unique() {
+        let mut names: Vec<&str> = STEPS.iter().map(|s| s.name).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), STEPS.len());
     }
 }

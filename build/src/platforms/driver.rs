@@ -18,14 +18,7 @@ use super::toolchain::find_program;
 use super::wine;
 use super::Platform;
 use crate::process::{capture, describe, run};
-use crate::{Error, Result};
-
-/// Which FMI version's driver.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Fmi {
-    V2,
-    V3,
-}
+use crate::{Error, Fmi, Result};
 
 impl Fmi {
     /// The driver's C source.

@@ -12,9 +12,10 @@ use std::process::Command;
 use std::time::Instant;
 
 use super::build::{self, platforms_dir, Built};
-use super::toolchain::{self, StdSource, INSTALL_SCRIPT};
+use super::toolchain::{self, StdSource};
 use super::{driver, inspect, wine, Platform};
 use crate::process::{banner, run, Background};
+use crate::tools::{self, INSTALL_SCRIPT};
 use crate::{Error, Result};
 
 /// Which platforms this run builds and tests, and which it skips (with why).
@@ -27,11 +28,6 @@ pub struct Prepared {
 }
 
 impl Prepared {
-    /// Every platform built here: all go into the FMI 3.0 FMU.
-    pub fn packaged_platforms(&self) -> Vec<Platform> {
-        self.platforms.clone()
-    }
-
     /// The platforms that go into the FMI 2.0 FMU.
     pub fn fmu_platforms(&self) -> Vec<Platform> {
         self.platforms
@@ -87,21 +83,9 @@ fn ci() -> bool {
     std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
 }
 
-/// Does every tool of scripts/tools.txt run (`bash scripts/install-tools.sh --check`)?
-pub fn tools_complete() -> bool {
-    Command::new("bash")
-        .current_dir(crate::repo_root())
-        .args([INSTALL_SCRIPT, "--check"])
-        .env("CROSS_VENV", toolchain::cross_venv())
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .status()
-        .is_ok_and(|s| s.success())
-}
-
 /// Would [`install_tools`] install anything (we are root and a tool is missing)?
 pub fn can_install_missing() -> bool {
-    is_root() && !tools_complete()
+    is_root() && !tools::complete()
 }
 
 /// As root, when a tool of scripts/tools.txt is missing: `bash scripts/install-tools.sh`,
@@ -114,10 +98,7 @@ pub fn install_tools() -> Result<()> {
     banner(&format!(
         "installing the missing tools: bash {INSTALL_SCRIPT}"
     ));
-    run(Command::new("bash")
-        .current_dir(crate::repo_root())
-        .arg(INSTALL_SCRIPT)
-        .env("CROSS_VENV", toolchain::cross_venv()))
+    run(&mut tools::script(&[]))
 }
 
 /// Find (or install) what every platform needs.
@@ -183,7 +164,7 @@ pub fn run_drivers(prepared: &Prepared) -> Result<()> {
         let out = driver::run_driver(p, &library)?;
         eprintln!("    {p}: driver ran in {:.1} s", t0.elapsed().as_secs_f64());
         let t0 = Instant::now();
-        let out3 = driver::run_driver_for(p, &library, driver::Fmi::V3)?;
+        let out3 = driver::run_driver_for(p, &library, crate::Fmi::V3)?;
         eprintln!(
             "    {p}: FMI 3.0 driver ran in {:.1} s",
             t0.elapsed().as_secs_f64()
@@ -304,7 +285,7 @@ fn wine_test_command(args: &[&str]) -> Result<Command> {
 /// test` under Wine.
 pub fn test_platforms(wine_tests: bool) -> Result<()> {
     let prepared = prepare()?;
-    crate::commands::package::package_platforms(&prepared.packaged_platforms())?;
+    crate::commands::package::package_platforms(&prepared.platforms)?;
     run_drivers(&prepared)?;
     if wine_tests && prepared.platforms.contains(&Platform::Win64) {
         wine_cargo_test()?;

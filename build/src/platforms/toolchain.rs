@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::process::{cargo, target_dir};
+use crate::tools::INSTALL_SCRIPT;
 
 /// Where a target's std comes from.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -93,9 +94,6 @@ impl std::fmt::Display for Missing {
 /// Debian's rustc-web installs here (rustup's proxies come first on PATH).
 const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
 const DEBIAN_CARGO: &str = "/usr/bin/cargo";
-
-/// The project script that installs every cross toolchain (apt + pinned PyPI packages).
-pub const INSTALL_SCRIPT: &str = "scripts/install-tools.sh";
 
 /// The project-local venv holding zig and cargo-zigbuild.
 pub fn cross_venv() -> PathBuf {
