@@ -29,7 +29,7 @@ command -v debootstrap >/dev/null || { echo "fresh-machine: apt-get install debo
 repo=$(cd "$(dirname "$0")/.." && pwd)
 root="${1:-/var/tmp/trilayer-fresh}"
 toolchain="${RUST_TOOLCHAIN:-$(rustc --print sysroot)}"
-commit=$(git -C "$repo" rev-parse HEAD)
+commit=$(git -C "$repo" rev-parse "${COMMIT:-HEAD}")
 # The first Debian mirror of this machine's apt sources (deb822 or one-line format).
 mirror=$(sed -n 's/^URIs: *\(http[^ ]*\/debian\)\/\?$/\1/p' /etc/apt/sources.list.d/*.sources 2>/dev/null | head -n 1)
 [[ -n $mirror ]] || mirror=$(awk '$1 == "deb" && $2 ~ /\/debian\/?$/ { print $2; exit }' /etc/apt/sources.list 2>/dev/null)
@@ -54,14 +54,14 @@ step() {
   local load0 t0 c0 c1 rc=0
   load0=$(load)
   t0=$(date +%s.%N)
-  c0=$(cpu)
+  cpu; c0=$(cpu_value)
   echo; echo "=== fresh-machine: $name"
   # errexit holds inside the subshell (it would not in a `|| ...` context)
   set +e
   (set -e; "$@") 2>&1 | tee "$log_dir/$name.log"
   rc=${PIPESTATUS[0]}
   set -e
-  c1=$(cpu)
+  cpu; c1=$(cpu_value)
   local wall cpu_s
   wall=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
   cpu_s=$(awk -v a="$c0" -v b="$c1" 'BEGIN { print b - a }')
@@ -73,13 +73,16 @@ step() {
   fi
 }
 
-# CPU seconds (user + sys) of this shell's ended children, from bash's `times`.
+# CPU seconds (user + sys) of this shell's ended children, from bash's `times` (run in
+# this shell: in a $(...) subshell it would count the subshell's children only).
 cpu() {
-  times | sed -n 2p | awk '{
+  times >"$log_dir/.times"
+  sed -n 2p "$log_dir/.times" | awk '{
     s = 0
     for (i = 1; i <= 2; i++) { split($i, a, "m"); s += a[1] * 60 + a[2] }
-    printf "%.1f", s }'
+    printf "%.1f", s }' >"$log_dir/.cpu"
 }
+cpu_value() { cat "$log_dir/.cpu"; }
 
 report() {
   echo
@@ -112,6 +115,13 @@ mount_root() {
   mkdir -p "$root/opt/rust"
   mount --bind -o ro "$toolchain" "$root/opt/rust"
   cp /etc/resolv.conf "$root/etc/resolv.conf"
+  # The Debian suites of this machine's apt sources, as a Debian 12 installer writes them
+  # (debootstrap's own sources.list has bookworm main only, without the updates and the
+  # security suite, where rustc-web and rust-web-llvm are).
+  rm -f "$root/etc/apt/sources.list"
+  grep -l 'debian' /etc/apt/sources.list.d/*.sources 2>/dev/null | xargs -r cp -t "$root/etc/apt/sources.list.d/"
+  [[ -n $(ls "$root"/etc/apt/sources.list.d/ 2>/dev/null) ]] || grep '^deb .*debian' /etc/apt/sources.list >"$root/etc/apt/sources.list"
+  cat "$root"/etc/apt/sources.list.d/* "$root/etc/apt/sources.list" 2>/dev/null | grep -E '^(URIs|Suites|deb )' || true
   # No services start in the root.
   printf '#!/bin/sh\nexit 101\n' >"$root/usr/sbin/policy-rc.d"
   chmod +x "$root/usr/sbin/policy-rc.d"
