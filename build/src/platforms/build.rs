@@ -179,59 +179,26 @@ fn cargo_command(t: &TargetToolchain) -> Command {
     c
 }
 
-/// The cdylib among the artifacts cargo reported on stdout (JSON, one message a line).
+/// The cdylib of trilayer_fmu among the artifacts cargo reported on stdout (JSON, one
+/// message a line).
 pub fn cdylib_from_messages(stdout: &str) -> Option<PathBuf> {
-    let mut found = None;
-    for line in stdout.lines() {
-        if !line.contains("\"reason\":\"compiler-artifact\"")
-            || !line.contains("\"cdylib\"")
-            || !line.contains("\"name\":\"trilayer_fmu\"")
-        {
-            continue;
-        }
-        let Some(files) = json_string_array(line, "filenames") else {
-            continue;
-        };
-        found = files
-            .into_iter()
+    let cdylib = |m: serde_json::Value| -> Option<PathBuf> {
+        let kinds = m["target"]["kind"].as_array()?;
+        let ours = m["reason"] == "compiler-artifact"
+            && m["target"]["name"] == "trilayer_fmu"
+            && kinds.iter().any(|k| k == "cdylib");
+        let files = m["filenames"].as_array().filter(|_| ours)?;
+        files
+            .iter()
+            .filter_map(serde_json::Value::as_str)
             .find(|f| [".so", ".dll", ".dylib"].iter().any(|e| f.ends_with(e)))
             .map(PathBuf::from)
-            .or(found);
-    }
-    found
-}
-
-/// The strings of the array `"key":[ ... ]` in one line of JSON.
-fn json_string_array(line: &str, key: &str) -> Option<Vec<String>> {
-    let start = line.find(&format!("\"{key}\":["))? + key.len() + 4;
-    let mut out = Vec::new();
-    let mut chars = line[start..].chars();
-    loop {
-        match chars.next()? {
-            ']' => return Some(out),
-            ',' | ' ' => {}
-            '"' => {
-                let mut s = String::new();
-                loop {
-                    match chars.next()? {
-                        '"' => break,
-                        '\\' => match chars.next()? {
-                            'n' => s.push('\n'),
-                            't' => s.push('\t'),
-                            'u' => {
-                                let hex: String = chars.by_ref().take(4).collect();
-                                s.push(char::from_u32(u32::from_str_radix(&hex, 16).ok()?)?);
-                            }
-                            c => s.push(c),
-                        },
-                        c => s.push(c),
-                    }
-                }
-                out.push(s);
-            }
-            _ => return None,
-        }
-    }
+    };
+    stdout
+        .lines()
+        .rev()
+        .filter_map(|l| serde_json::from_str(l).ok())
+        .find_map(cdylib)
 }
 
 /// One Rust target built: its cdylib and how long the build took.
@@ -407,15 +374,6 @@ mod tests {
             ))
         );
         assert_eq!(cdylib_from_messages(r#"{"reason":"build-finished"}"#), None);
-    }
-
-    #[test]
-    fn json_escapes_in_paths_are_decoded() {
-        let line = r#"{"filenames":["C:\\t\"x\u0041.dll"]}"#;
-        assert_eq!(
-            json_string_array(line, "filenames"),
-            Some(vec!["C:\\t\"xA.dll".to_string()])
-        );
     }
 
     #[test]

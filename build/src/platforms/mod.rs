@@ -1,6 +1,6 @@
 //! The platforms the FMU is built for: their Rust targets, FMI folders and library names,
 //! the toolchain that builds each one here ([`toolchain`]), the build itself ([`build`])
-//! and the checks of every binary ([`inspect`], [`macho`]).
+//! and the checks of every binary ([`inspect`]).
 //!
 //! | platform      | Rust target(s)                             | FMI 2.0 folder    | FMI 3.0 folder(s)               |
 //! |---------------|--------------------------------------------|-------------------|---------------------------------|
@@ -18,7 +18,6 @@
 pub mod build;
 pub mod driver;
 pub mod inspect;
-pub mod macho;
 pub mod testing;
 pub mod toolchain;
 pub mod wine;
