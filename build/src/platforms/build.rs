@@ -250,11 +250,6 @@ fn lanes(targets: usize) -> usize {
     cores.clamp(1, 2).min(targets.max(1))
 }
 
-/// Build `platform` with `toolchains` (from [`toolchains`]).
-pub fn build(platform: Platform, toolchains: &[TargetToolchain]) -> Result<Built> {
-    build_all(&[(platform, toolchains.to_vec())]).map(|mut b| b.remove(0))
-}
-
 /// Build every platform of `platforms` (each with its toolchains, from [`toolchains`]),
 /// [`lanes`] Rust targets at a time, those that build std from source first (the longest);
 /// cargo's output of each target is printed when it is done. The first error, after every

@@ -11,9 +11,9 @@
 use std::process::Command;
 use std::time::Instant;
 
-use super::build::{self, platforms_dir, Built};
+use super::build::{self, platforms_dir};
 use super::toolchain::{self, StdSource};
-use super::{driver, inspect, wine, Platform};
+use super::{driver, wine, Platform};
 use crate::process::{banner, run, Background};
 use crate::tools::{self, INSTALL_SCRIPT};
 use crate::{Error, Result};
@@ -23,8 +23,6 @@ use crate::{Error, Result};
 pub struct Prepared {
     pub platforms: Vec<Platform>,
     pub skipped: Vec<(Platform, String)>,
-    /// Seconds spent installing toolchains (0 when nothing was missing).
-    pub install_seconds: f64,
 }
 
 impl Prepared {
@@ -103,12 +101,8 @@ pub fn install_tools() -> Result<()> {
 
 /// Find (or install) what every platform needs.
 pub fn prepare() -> Result<Prepared> {
-    let t0 = Instant::now();
     install_tools()?;
-    let mut out = Prepared {
-        install_seconds: t0.elapsed().as_secs_f64(),
-        ..Prepared::default()
-    };
+    let mut out = Prepared::default();
     for p in Platform::ALL {
         match missing(p) {
             None => out.platforms.push(p),
@@ -134,24 +128,11 @@ pub fn run_drivers(prepared: &Prepared) -> Result<()> {
         if p == Platform::Darwin64 {
             continue;
         }
-        let packaged = platforms_dir()
+        // Built and checked by `package`, which runs first.
+        let library = platforms_dir()
             .join("out")
             .join(p.name())
             .join(p.library_name());
-        let library = if packaged.is_file() {
-            packaged
-        } else {
-            banner(&format!("building {p}"));
-            let t = build::toolchains(p).map_err(|m| build::missing_error(p, &m))?;
-            let Built {
-                library, seconds, ..
-            } = build::build(p, &t)?;
-            for f in inspect::inspect(p, &library)? {
-                eprintln!("    {p}: {f}");
-            }
-            eprintln!("    {p}: built in {seconds:.1} s");
-            library
-        };
         banner(&format!(
             "C driver on {p} ({})",
             match p {
