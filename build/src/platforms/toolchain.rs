@@ -138,6 +138,17 @@ fn has_std_source(rustc: &Path) -> bool {
         .exists()
 }
 
+/// Does `rustc`'s sysroot hold rust-objcopy (Debian: rust-web-llvm)?
+fn rust_objcopy(rustc: &Path) -> bool {
+    let Ok(out) = Command::new(rustc).args(["--print", "sysroot"]).output() else {
+        return false;
+    };
+    let sysroot = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+    sysroot
+        .join("lib/rustlib/x86_64-unknown-linux-gnu/bin/rust-objcopy")
+        .is_file()
+}
+
 /// The first of `names` found on PATH, as a full path.
 pub fn find_program(names: &[&str]) -> Option<PathBuf> {
     let path = std::env::var_os("PATH")?;
@@ -190,7 +201,7 @@ fn install_hint(target: &str) -> String {
         }
         _ => "",
     };
-    format!("`bash {INSTALL_SCRIPT}` (offline Debian route: rustc-web, cargo-web, rust-web-src), or {rustup}{linker}")
+    format!("`bash {INSTALL_SCRIPT}` (offline Debian route: rustc-web, cargo-web, rust-web-src, rust-web-llvm), or {rustup}{linker}")
 }
 
 /// The linker of `target`, or what is missing.
@@ -248,6 +259,16 @@ pub fn find(target: &'static str) -> Result<TargetToolchain, Missing> {
     }
     let (rustc, cargo) = (PathBuf::from(DEBIAN_RUSTC), PathBuf::from(DEBIAN_CARGO));
     if rustc.is_file() && cargo.is_file() && has_std_source(&rustc) {
+        // rustc-web strips the Apple targets with its own rust-objcopy (rust-web-llvm).
+        if target.ends_with("apple-darwin") && !rust_objcopy(&rustc) {
+            return Err(Missing {
+                target,
+                what: "Debian's rustc-web has no rust-objcopy, which strips the Apple targets \
+                       (Debian rust-web-llvm)"
+                    .into(),
+                install: install_hint(target),
+            });
+        }
         return Ok(TargetToolchain {
             target,
             cargo,
