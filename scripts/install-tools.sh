@@ -11,9 +11,11 @@
 # Debian's rustc-web + cargo-web build std from rust-web-src for each target
 # (-Zbuild-std); rustup's toolchain stays the default on PATH. rust-web-llvm, a Recommends
 # of rustc-web, is named explicitly: apt-get runs with --no-install-recommends, and
-# rustc-web strips Apple targets with its rust-objcopy. zig and cargo-zigbuild (the macOS
-# linker) come from PyPI, pinned in scripts/cross-requirements.txt, into the venv
-# $CROSS_VENV (default target/cross/venv).
+# rustc-web strips Apple targets with its rust-objcopy; its llvm-22 brings llvm-lipo. Only
+# what is used is installed: mingw-w64's win32 variant (not the posix one as well), the
+# dynamically linked qemu-user (a quarter of qemu-user-static's size). zig and
+# cargo-zigbuild (the macOS linker) come from PyPI, pinned in scripts/cross-requirements.txt,
+# into the venv $CROSS_VENV (default target/cross/venv).
 # With rustup online, `rustup target add x86_64-pc-windows-gnu x86_64-apple-darwin
 # aarch64-apple-darwin aarch64-unknown-linux-gnu` replaces the rust-web packages.
 set -euo pipefail
@@ -48,11 +50,12 @@ if [[ ${1:-} == --check ]]; then
 fi
 
 start=$SECONDS
+# The packages of the tools that do not run (each once).
 missing=()
 while IFS= read -r row; do
   p=$(field 1 "$row")
-  [[ $p == pypi:* ]] && continue
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  [[ $p == pypi:* || " ${missing[*]} " == *" $p "* ]] && continue
+  bash -c "$(field 2 "$row")" >/dev/null 2>&1 || missing+=("$p")
 done < <(rows)
 if ((${#missing[@]})); then
   if [[ $(id -u) != 0 ]]; then

@@ -73,7 +73,7 @@ pub fn toolchains(platform: Platform) -> std::result::Result<Vec<TargetToolchain
         missing.push(Missing {
             target: "darwin64",
             what: "no llvm-lipo (merges the two slices)".into(),
-            install: "apt-get install llvm".into(),
+            install: "apt-get install rust-web-llvm (its llvm-22), or llvm".into(),
         });
     }
     if missing.is_empty() {
@@ -323,8 +323,9 @@ fn finish(
     let seconds = built.iter().map(|(_, s)| s).sum();
     let mut slices: Vec<PathBuf> = built.into_iter().map(|(lib, _)| lib).collect();
     if platform == Platform::Darwin64 {
-        let lipo = toolchain::find_llvm_tool("llvm-lipo")
-            .ok_or_else(|| Error::Check("llvm-lipo not found (apt-get install llvm)".into()))?;
+        let lipo = toolchain::find_llvm_tool("llvm-lipo").ok_or_else(|| {
+            Error::Check("llvm-lipo not found (apt-get install rust-web-llvm, or llvm)".into())
+        })?;
         if let Some(dir) = out.parent() {
             std::fs::create_dir_all(dir).map_err(|source| Error::Io {
                 path: dir.to_path_buf(),

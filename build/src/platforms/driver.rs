@@ -73,7 +73,7 @@ pub fn runner(platform: Platform) -> std::result::Result<Vec<String>, String> {
                     "/usr/aarch64-linux-gnu".into(),
                 ]
             })
-            .ok_or_else(|| "no qemu-aarch64 (apt-get install qemu-user-static)".into()),
+            .ok_or_else(|| "no qemu-aarch64 (apt-get install qemu-user)".into()),
         Platform::Darwin64 => Err("macOS binaries cannot run on Linux".into()),
     }
 }

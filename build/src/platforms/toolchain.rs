@@ -192,7 +192,7 @@ pub fn find_llvm_tool(tool: &str) -> Option<PathBuf> {
 fn install_hint(target: &str) -> String {
     let rustup = format!("`rustup target add {target}`");
     let linker = match target {
-        "x86_64-pc-windows-gnu" => " and apt-get install gcc-mingw-w64-x86-64",
+        "x86_64-pc-windows-gnu" => " and apt-get install gcc-mingw-w64-x86-64-win32",
         "aarch64-unknown-linux-gnu" => {
             " and apt-get install gcc-aarch64-linux-gnu libc6-dev-arm64-cross"
         }
@@ -216,7 +216,7 @@ fn linker(target: &'static str) -> Result<Linker, Missing> {
         "x86_64-pc-windows-gnu" => find_program(&["x86_64-w64-mingw32-gcc"])
             .map(Linker::Gcc)
             .ok_or_else(|| {
-                missing("no linker x86_64-w64-mingw32-gcc (Debian gcc-mingw-w64-x86-64)")
+                missing("no linker x86_64-w64-mingw32-gcc (Debian gcc-mingw-w64-x86-64-win32)")
             }),
         "aarch64-unknown-linux-gnu" => find_program(&["aarch64-linux-gnu-gcc"])
             .map(Linker::Gcc)
