@@ -3,38 +3,12 @@
 pub mod package;
 pub mod test;
 
+use crate::platforms::driver::first_difference;
 use crate::platforms::Platform;
 use crate::process::{banner, cargo, run};
 use crate::{experiment, model_description, repo_root, variables_md, venv, write_file};
 use crate::{Error, Fmi, Result};
 use trilayer_fmu::interface::DEFAULT_EXPERIMENT;
-
-/// A short diff-ish description of how `old` differs from `new`: the first differing lines.
-pub fn first_difference(old: &str, new: &str) -> String {
-    let (a, b): (Vec<&str>, Vec<&str>) = (old.lines().collect(), new.lines().collect());
-    let mut out = String::new();
-    let mut shown = 0;
-    for k in 0..a.len().max(b.len()) {
-        let (x, y) = (a.get(k), b.get(k));
-        if x != y {
-            if let Some(x) = x {
-                out.push_str(&format!("    line {}: - {x}\n", k + 1));
-            }
-            if let Some(y) = y {
-                out.push_str(&format!("    line {}: + {y}\n", k + 1));
-            }
-            shown += 1;
-            if shown == 5 {
-                out.push_str("    ...\n");
-                break;
-            }
-        }
-    }
-    if out.is_empty() && old != new {
-        out.push_str("    (line endings or final newline differ)\n");
-    }
-    out
-}
 
 /// The generated files: (path relative to the root, expected contents).
 pub fn generated_files() -> Vec<(&'static str, String)> {
@@ -67,9 +41,12 @@ pub fn codegen(check: bool) -> Result<()> {
         if have == want {
             eprintln!("    {rel}: up to date");
         } else if check {
+            let diff = match first_difference(&have, &want) {
+                Some((n, a, b)) => format!("line {n}: - {a}\n    line {n}: + {b}"),
+                None => "(line endings or final newline differ)".into(),
+            };
             stale.push(format!(
-                "{rel} differs from what src/variables.rs and src/interface.rs give:\n{}",
-                { first_difference(&have, &want) }
+                "{rel} differs from what src/variables.rs and src/interface.rs give:\n    {diff}\n"
             ));
         } else {
             write_file(&path, &want)?;
