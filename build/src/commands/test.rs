@@ -180,8 +180,11 @@ const STEPS: &[Step] = &[
         needs: &[],
         run: |s| {
             wait(&mut s.tools_job);
-            if !tools::runs("libtbb12") {
-                return Err(Error::Check(tools::missing("libtbb12")));
+            // ecospy's engine links libtbb12 and unpacks each FMU with unzip.
+            for package in ["libtbb12", "unzip"] {
+                if !tools::runs(package) {
+                    return Err(Error::Check(tools::missing(package)));
+                }
             }
             let names =
                 |ps: Vec<Platform>| ps.iter().map(|p| p.name()).collect::<Vec<_>>().join(",");
