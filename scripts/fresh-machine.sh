@@ -45,7 +45,7 @@ unmount() {
 trap unmount EXIT
 
 load() { cut -d' ' -f1-3 /proc/loadavg; }
-deb_mb() { du -cb "$root"/var/cache/apt/archives/*.deb 2>/dev/null | awk 'END { printf "%.0f", $1 / 1e6 }'; }
+deb_mb() { du -cb "$root"/var/cache/apt/archives/*.deb 2>/dev/null | awk 'END { printf "%.0f", $1 / 1e6 }' || true; }
 
 # step NAME COMMAND...: run it, its output to the terminal and to $log_dir/NAME.log, and
 # record wall, CPU (user + sys of the children) and the load average before and after.
@@ -88,11 +88,14 @@ report() {
   echo
   echo "=== fresh-machine summary (commit ${commit:0:12}, $(nproc) cores, $(date -u '+%F %H:%M UTC'))"
   printf '%s\n' "${summary[@]}"
-  local pip_mb crates crate_mb
-  pip_mb=$(du -sb "$root/root/.cache/pip" 2>/dev/null | awk '{ printf "%.0f", $1 / 1e6 }')
-  crates=$(find "$root/root/.cargo/registry/cache" -name '*.crate' 2>/dev/null | wc -l)
-  crate_mb=$(find "$root/root/.cargo/registry/cache" -name '*.crate' -printf '%s\n' 2>/dev/null | awk '{ s += $1 } END { printf "%.0f", s / 1e6 }')
-  echo "downloaded: debootstrap ${base_mb:-?} MB, apt ${apt_mb:-?} MB of .deb files after the base root (prerequisites ${prereq_mb:-?} MB), pip cache ${pip_mb:-0} MB, $crates crates (${crate_mb:-0} MB)"
+  # pip keeps no cache in the venvs' installs: its "Downloading NAME (SIZE)" lines count.
+  local pip crates crate_mb
+  pip=$(cat "$log_dir"/*.log 2>/dev/null | grep -a -o 'Downloading [^ ]* ([0-9.]* [kM]B)' |
+    awk '{ v = $3; gsub(/\(/, "", v); if ($4 ~ /kB/) v /= 1000; s += v; n++ } END { printf "%d files, %.0f MB", n, s }') || true
+  crates=$(find "$root/root/.cargo/registry/cache" -name '*.crate' 2>/dev/null | wc -l) || true
+  crate_mb=$(find "$root/root/.cargo/registry/cache" -name '*.crate' -printf '%s\n' 2>/dev/null |
+    awk '{ s += $1 } END { printf "%.0f", s / 1e6 }') || true
+  echo "downloaded: debootstrap ${base_mb:-?} MB of .deb files, apt ${apt_mb:-$(deb_mb)} MB after it (the prerequisites ${prereq_mb:-?} MB), pip ${pip:-?}, $crates crates (${crate_mb:-0} MB)"
 }
 
 in_root() {
