@@ -172,3 +172,18 @@ def test_simulate_and_the_sweeps_take_an_ssv(fmu_path, tmp_path):
     bad.write_text(ssv_text("bad", {"zeta": 0.3, "no_such_parameter": 1.0}))
     with pytest.raises(KeyError, match="no_such_parameter"):
         simulate(fmu_path, spec, parameter_set=bad)
+
+
+def test_the_committed_sets_are_what_the_generator_writes(tmp_path):
+    """`cargo fmu package` packs modelDescription/fmi-ls-ref/ as committed (it needs only
+    cargo); this fails when those files drift from the modelDescription's start values. To
+    regenerate: python -m trilayer_sweep.parameter_sets --model-description
+    modelDescription/modelDescription.xml --out modelDescription/fmi-ls-ref"""
+    from pathlib import Path
+
+    from trilayer_sweep.parameter_sets import write_all
+
+    root = Path(__file__).resolve().parents[2]
+    committed = root / "modelDescription" / "fmi-ls-ref"
+    written = {p.name: p.read_bytes() for p in write_all(root / "modelDescription" / "modelDescription.xml", tmp_path)}
+    assert written == {p.name: p.read_bytes() for p in committed.iterdir()}

@@ -17,16 +17,15 @@
 //! to the linker (so the arm64 slice's ad-hoc signature, made by the linker, covers it),
 //! merged into one universal Mach-O by `llvm-lipo`.
 
-use std::io::{BufRead, BufReader};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::Command;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::Instant;
 
 use super::toolchain::{self, Linker, Missing, StdSource, TargetToolchain};
 use super::{Platform, MACOS_MIN_ARM64, MACOS_MIN_X86_64};
-use crate::process::{describe, run, target_dir};
+use crate::process::{describe, run, stream, target_dir};
 use crate::{Error, Result, MODEL_IDENTIFIER};
 
 /// One platform's built library.
@@ -74,7 +73,7 @@ pub fn toolchains(platform: Platform) -> std::result::Result<Vec<TargetToolchain
         missing.push(Missing {
             target: "darwin64",
             what: "no llvm-lipo (merges the two slices)".into(),
-            install: "apt-get install llvm".into(),
+            install: "apt-get install rust-web-llvm (its llvm-22), or llvm".into(),
         });
     }
     if missing.is_empty() {
@@ -180,76 +179,42 @@ fn cargo_command(t: &TargetToolchain) -> Command {
     c
 }
 
-/// The cdylib among the artifacts cargo reported on stdout (JSON, one message a line).
+/// The cdylib of trilayer_fmu among the artifacts cargo reported on stdout (JSON, one
+/// message a line).
 pub fn cdylib_from_messages(stdout: &str) -> Option<PathBuf> {
-    let mut found = None;
-    for line in stdout.lines() {
-        if !line.contains("\"reason\":\"compiler-artifact\"")
-            || !line.contains("\"cdylib\"")
-            || !line.contains("\"name\":\"trilayer_fmu\"")
-        {
-            continue;
-        }
-        let Some(files) = json_string_array(line, "filenames") else {
-            continue;
-        };
-        found = files
-            .into_iter()
+    let cdylib = |m: serde_json::Value| -> Option<PathBuf> {
+        let kinds = m["target"]["kind"].as_array()?;
+        let ours = m["reason"] == "compiler-artifact"
+            && m["target"]["name"] == "trilayer_fmu"
+            && kinds.iter().any(|k| k == "cdylib");
+        let files = m["filenames"].as_array().filter(|_| ours)?;
+        files
+            .iter()
+            .filter_map(serde_json::Value::as_str)
             .find(|f| [".so", ".dll", ".dylib"].iter().any(|e| f.ends_with(e)))
             .map(PathBuf::from)
-            .or(found);
-    }
-    found
+    };
+    stdout
+        .lines()
+        .rev()
+        .filter_map(|l| serde_json::from_str(l).ok())
+        .find_map(cdylib)
 }
 
-/// The strings of the array `"key":[ ... ]` in one line of JSON.
-fn json_string_array(line: &str, key: &str) -> Option<Vec<String>> {
-    let start = line.find(&format!("\"{key}\":["))? + key.len() + 4;
-    let mut out = Vec::new();
-    let mut chars = line[start..].chars();
-    loop {
-        match chars.next()? {
-            ']' => return Some(out),
-            ',' | ' ' => {}
-            '"' => {
-                let mut s = String::new();
-                loop {
-                    match chars.next()? {
-                        '"' => break,
-                        '\\' => match chars.next()? {
-                            'n' => s.push('\n'),
-                            't' => s.push('\t'),
-                            'u' => {
-                                let hex: String = chars.by_ref().take(4).collect();
-                                s.push(char::from_u32(u32::from_str_radix(&hex, 16).ok()?)?);
-                            }
-                            c => s.push(c),
-                        },
-                        c => s.push(c),
-                    }
-                }
-                out.push(s);
-            }
-            _ => return None,
-        }
-    }
-}
-
-/// One Rust target built: its cdylib, how long the build took, and what cargo printed
-/// (the command line first).
+/// One Rust target built: its cdylib and how long the build took.
 struct TargetBuild {
     library: Result<PathBuf>,
     seconds: f64,
-    log: String,
 }
 
-/// Build one Rust target, cargo's diagnostics going to [`log_path`] rather than to the
-/// terminal (two builds run at once: their lines would interleave).
+/// Build one Rust target, cargo's diagnostics streamed as they come, each line after
+/// `[target]` (two builds run at once), and kept in [`log_path`].
 fn build_target(t: &TargetToolchain) -> TargetBuild {
     let started = Instant::now();
     let mut c = cargo_command(t);
-    let head = format!("    {}\n    $ {}\n", t.describe(), describe(&c));
-    let library = run_logged(&mut c, &log_path(t.target)).and_then(|messages| {
+    let prefix = format!("    [{}] ", t.target);
+    eprintln!("{prefix}{}\n{prefix}$ {}", t.describe(), describe(&c));
+    let library = stream(&mut c, &prefix, Some(&log_path(t.target))).and_then(|messages| {
         cdylib_from_messages(&messages).ok_or_else(|| {
             Error::Check(format!(
                 "cargo reported no cdylib of trilayer_fmu for {} (its JSON messages name none)",
@@ -257,54 +222,10 @@ fn build_target(t: &TargetToolchain) -> TargetBuild {
             ))
         })
     });
-    let log = std::fs::read_to_string(log_path(t.target)).unwrap_or_default();
     TargetBuild {
         library,
         seconds: started.elapsed().as_secs_f64(),
-        log: format!("{head}{log}"),
     }
-}
-
-/// Run `c` with stderr to `log`; its stdout (cargo's JSON messages).
-fn run_logged(c: &mut Command, log: &Path) -> Result<String> {
-    let io = |source| Error::Io {
-        path: log.to_path_buf(),
-        source,
-    };
-    if let Some(dir) = log.parent() {
-        std::fs::create_dir_all(dir).map_err(io)?;
-    }
-    let file = std::fs::File::create(log).map_err(io)?;
-    let mut child = c
-        .stdout(Stdio::piped())
-        .stderr(file)
-        .spawn()
-        .map_err(|e| Error::Command {
-            what: describe(c),
-            detail: format!("could not start: {e}"),
-        })?;
-    let mut messages = String::new();
-    if let Some(out) = child.stdout.take() {
-        for line in BufReader::new(out).lines().map_while(std::io::Result::ok) {
-            messages.push_str(&line);
-            messages.push('\n');
-        }
-    }
-    let status = child.wait().map_err(|e| Error::Command {
-        what: describe(c),
-        detail: e.to_string(),
-    })?;
-    if !status.success() {
-        return Err(Error::Command {
-            what: describe(c),
-            detail: format!(
-                "exit status {} (cargo's output is above and in {})",
-                crate::process::code(status),
-                log.display()
-            ),
-        });
-    }
-    Ok(messages)
 }
 
 fn copy(from: &Path, to: &Path) -> Result<()> {
@@ -329,11 +250,6 @@ fn lanes(targets: usize) -> usize {
     cores.clamp(1, 2).min(targets.max(1))
 }
 
-/// Build `platform` with `toolchains` (from [`toolchains`]).
-pub fn build(platform: Platform, toolchains: &[TargetToolchain]) -> Result<Built> {
-    build_all(&[(platform, toolchains.to_vec())]).map(|mut b| b.remove(0))
-}
-
 /// Build every platform of `platforms` (each with its toolchains, from [`toolchains`]),
 /// [`lanes`] Rust targets at a time, those that build std from source first (the longest);
 /// cargo's output of each target is printed when it is done. The first error, after every
@@ -350,7 +266,7 @@ pub fn build_all(platforms: &[(Platform, Vec<TargetToolchain>)]) -> Result<Vec<B
     let lanes = lanes(tasks.len());
     if lanes > 1 {
         eprintln!(
-            "    building {} Rust targets, {lanes} at a time (each one's output when it is done)",
+            "    building {} Rust targets, {lanes} at a time (each line after its target)",
             tasks.len()
         );
     }
@@ -366,7 +282,6 @@ pub fn build_all(platforms: &[(Platform, Vec<TargetToolchain>)]) -> Result<Vec<B
                 };
                 let b = build_target(t);
                 let mut done = done.lock().unwrap_or_else(|p| p.into_inner());
-                eprint!("{}", b.log);
                 match &b.library {
                     Ok(lib) => eprintln!("    built {} in {:.1} s", lib.display(), b.seconds),
                     Err(e) => eprintln!("    {} failed after {:.1} s: {e}", t.target, b.seconds),
@@ -408,8 +323,9 @@ fn finish(
     let seconds = built.iter().map(|(_, s)| s).sum();
     let mut slices: Vec<PathBuf> = built.into_iter().map(|(lib, _)| lib).collect();
     if platform == Platform::Darwin64 {
-        let lipo = toolchain::find_llvm_tool("llvm-lipo")
-            .ok_or_else(|| Error::Check("llvm-lipo not found (apt-get install llvm)".into()))?;
+        let lipo = toolchain::find_llvm_tool("llvm-lipo").ok_or_else(|| {
+            Error::Check("llvm-lipo not found (apt-get install rust-web-llvm, or llvm)".into())
+        })?;
         if let Some(dir) = out.parent() {
             std::fs::create_dir_all(dir).map_err(|source| Error::Io {
                 path: dir.to_path_buf(),
@@ -454,15 +370,6 @@ mod tests {
             ))
         );
         assert_eq!(cdylib_from_messages(r#"{"reason":"build-finished"}"#), None);
-    }
-
-    #[test]
-    fn json_escapes_in_paths_are_decoded() {
-        let line = r#"{"filenames":["C:\\t\"x\u0041.dll"]}"#;
-        assert_eq!(
-            json_string_array(line, "filenames"),
-            Some(vec!["C:\\t\"xA.dll".to_string()])
-        );
     }
 
     #[test]

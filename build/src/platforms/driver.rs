@@ -17,15 +17,8 @@ use trilayer_fmu::variables::{self, Causality, VarType};
 use super::toolchain::find_program;
 use super::wine;
 use super::Platform;
-use crate::process::{describe, run};
-use crate::{Error, Result};
-
-/// Which FMI version's driver.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Fmi {
-    V2,
-    V3,
-}
+use crate::process::{capture, describe, run};
+use crate::{Error, Fmi, Result};
 
 impl Fmi {
     /// The driver's C source.
@@ -80,7 +73,7 @@ pub fn runner(platform: Platform) -> std::result::Result<Vec<String>, String> {
                     "/usr/aarch64-linux-gnu".into(),
                 ]
             })
-            .ok_or_else(|| "no qemu-aarch64 (apt-get install qemu-user-static)".into()),
+            .ok_or_else(|| "no qemu-aarch64 (apt-get install qemu-user)".into()),
         Platform::Darwin64 => Err("macOS binaries cannot run on Linux".into()),
     }
 }
@@ -172,22 +165,8 @@ pub fn run_driver_for(platform: Platform, library: &Path, fmi: Fmi) -> Result<St
     };
     c.arg(library_arg).args(experiment_args_for(fmi));
     eprintln!("    $ {}", describe(&c));
-    let out = c.output().map_err(|e| Error::Command {
-        what: describe(&c),
-        detail: format!("could not start: {e}"),
-    })?;
-    let stdout = String::from_utf8_lossy(&out.stdout).into_owned();
-    if !out.status.success() {
-        return Err(Error::Command {
-            what: describe(&c),
-            detail: format!(
-                "exit status {}\n{stdout}{}",
-                crate::process::code(out.status),
-                String::from_utf8_lossy(&out.stderr)
-            ),
-        });
-    }
-    Ok(stdout)
+    // Wine's first start in a new prefix is quiet for half a minute: stderr as it comes.
+    capture(&mut c)
 }
 
 /// The lines of a driver's output that describe the experiment's results, the same for

@@ -1,6 +1,6 @@
 //! The platform steps of `cargo fmu test`:
 //! - [`prepare`]: every platform's toolchain and test runner, installed by
-//!   scripts/install-cross.sh when missing (as root); without root a platform is skipped
+//!   scripts/install-tools.sh when missing (as root); without root a platform is skipped
 //!   with one line naming the install command, and the summary lists it. With CI=true
 //!   nothing is skipped: a platform that cannot be built fails the run.
 //! - [`run_drivers`]: the C driver on linux64, win64 (Wine) and aarch64-linux (qemu-user),
@@ -11,10 +11,11 @@
 use std::process::Command;
 use std::time::Instant;
 
-use super::build::{self, platforms_dir, Built};
-use super::toolchain::{self, StdSource, INSTALL_SCRIPT};
-use super::{driver, inspect, wine, Platform};
+use super::build::{self, platforms_dir};
+use super::toolchain::{self, StdSource};
+use super::{driver, wine, Platform};
 use crate::process::{banner, run, Background};
+use crate::tools::{self, INSTALL_SCRIPT};
 use crate::{Error, Result};
 
 /// Which platforms this run builds and tests, and which it skips (with why).
@@ -22,16 +23,9 @@ use crate::{Error, Result};
 pub struct Prepared {
     pub platforms: Vec<Platform>,
     pub skipped: Vec<(Platform, String)>,
-    /// Seconds spent installing toolchains (0 when nothing was missing).
-    pub install_seconds: f64,
 }
 
 impl Prepared {
-    /// Every platform built here: all go into the FMI 3.0 FMU.
-    pub fn packaged_platforms(&self) -> Vec<Platform> {
-        self.platforms.clone()
-    }
-
     /// The platforms that go into the FMI 2.0 FMU.
     pub fn fmu_platforms(&self) -> Vec<Platform> {
         self.platforms
@@ -87,42 +81,28 @@ fn ci() -> bool {
     std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
 }
 
-/// Is something missing for a platform that [`install_missing`] would install (we are
-/// root)?
+/// Would [`install_tools`] install anything (we are root and a tool is missing)?
 pub fn can_install_missing() -> bool {
-    is_root() && Platform::ALL.into_iter().any(|p| missing(p).is_some())
+    is_root() && !tools::complete()
 }
 
-/// As root, install what any platform is missing (scripts/install-cross.sh); the seconds
-/// it took (0 when nothing was missing or we are not root).
-pub fn install_missing() -> Result<f64> {
-    let absent: Vec<(Platform, String)> = Platform::ALL
-        .into_iter()
-        .filter_map(|p| missing(p).map(|m| (p, m)))
-        .collect();
-    if absent.is_empty() || !is_root() {
-        return Ok(0.0);
-    }
-    for (p, why) in &absent {
-        eprintln!("    {p}: {why}");
+/// As root, when a tool of scripts/tools.txt is missing: `bash scripts/install-tools.sh`,
+/// which installs them and then checks that every one runs (failing with the package of
+/// any that does not). Without root it installs nothing: the steps say what is missing.
+pub fn install_tools() -> Result<()> {
+    if !can_install_missing() {
+        return Ok(());
     }
     banner(&format!(
-        "installing the cross toolchains: bash {INSTALL_SCRIPT}"
+        "installing the missing tools: bash {INSTALL_SCRIPT}"
     ));
-    let t0 = Instant::now();
-    run(Command::new("bash")
-        .current_dir(crate::repo_root())
-        .arg(INSTALL_SCRIPT)
-        .env("CROSS_VENV", toolchain::cross_venv()))?;
-    Ok(t0.elapsed().as_secs_f64())
+    run(&mut tools::script(&[]))
 }
 
 /// Find (or install) what every platform needs.
 pub fn prepare() -> Result<Prepared> {
-    let mut out = Prepared {
-        install_seconds: install_missing()?,
-        ..Prepared::default()
-    };
+    install_tools()?;
+    let mut out = Prepared::default();
     for p in Platform::ALL {
         match missing(p) {
             None => out.platforms.push(p),
@@ -148,24 +128,11 @@ pub fn run_drivers(prepared: &Prepared) -> Result<()> {
         if p == Platform::Darwin64 {
             continue;
         }
-        let packaged = platforms_dir()
+        // Built and checked by `package`, which runs first.
+        let library = platforms_dir()
             .join("out")
             .join(p.name())
             .join(p.library_name());
-        let library = if packaged.is_file() {
-            packaged
-        } else {
-            banner(&format!("building {p}"));
-            let t = build::toolchains(p).map_err(|m| build::missing_error(p, &m))?;
-            let Built {
-                library, seconds, ..
-            } = build::build(p, &t)?;
-            for f in inspect::inspect(p, &library)? {
-                eprintln!("    {p}: {f}");
-            }
-            eprintln!("    {p}: built in {seconds:.1} s");
-            library
-        };
         banner(&format!(
             "C driver on {p} ({})",
             match p {
@@ -178,7 +145,7 @@ pub fn run_drivers(prepared: &Prepared) -> Result<()> {
         let out = driver::run_driver(p, &library)?;
         eprintln!("    {p}: driver ran in {:.1} s", t0.elapsed().as_secs_f64());
         let t0 = Instant::now();
-        let out3 = driver::run_driver_for(p, &library, driver::Fmi::V3)?;
+        let out3 = driver::run_driver_for(p, &library, crate::Fmi::V3)?;
         eprintln!(
             "    {p}: FMI 3.0 driver ran in {:.1} s",
             t0.elapsed().as_secs_f64()
@@ -299,7 +266,7 @@ fn wine_test_command(args: &[&str]) -> Result<Command> {
 /// test` under Wine.
 pub fn test_platforms(wine_tests: bool) -> Result<()> {
     let prepared = prepare()?;
-    crate::commands::package::package_platforms(&prepared.packaged_platforms())?;
+    crate::commands::package::package_platforms(&prepared.platforms)?;
     run_drivers(&prepared)?;
     if wine_tests && prepared.platforms.contains(&Platform::Win64) {
         wine_cargo_test()?;

@@ -16,6 +16,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use crate::process::{cargo, target_dir};
+use crate::tools::INSTALL_SCRIPT;
 
 /// Where a target's std comes from.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -94,9 +95,6 @@ impl std::fmt::Display for Missing {
 const DEBIAN_RUSTC: &str = "/usr/bin/rustc";
 const DEBIAN_CARGO: &str = "/usr/bin/cargo";
 
-/// The project script that installs every cross toolchain (apt + pinned PyPI packages).
-pub const INSTALL_SCRIPT: &str = "scripts/install-cross.sh";
-
 /// The project-local venv holding zig and cargo-zigbuild.
 pub fn cross_venv() -> PathBuf {
     target_dir().join("cross").join("venv")
@@ -138,6 +136,17 @@ fn has_std_source(rustc: &Path) -> bool {
     sysroot
         .join("lib/rustlib/src/rust/library/std/Cargo.toml")
         .exists()
+}
+
+/// Does `rustc`'s sysroot hold rust-objcopy (Debian: rust-web-llvm)?
+fn rust_objcopy(rustc: &Path) -> bool {
+    let Ok(out) = Command::new(rustc).args(["--print", "sysroot"]).output() else {
+        return false;
+    };
+    let sysroot = PathBuf::from(String::from_utf8_lossy(&out.stdout).trim());
+    sysroot
+        .join("lib/rustlib/x86_64-unknown-linux-gnu/bin/rust-objcopy")
+        .is_file()
 }
 
 /// The first of `names` found on PATH, as a full path.
@@ -183,7 +192,7 @@ pub fn find_llvm_tool(tool: &str) -> Option<PathBuf> {
 fn install_hint(target: &str) -> String {
     let rustup = format!("`rustup target add {target}`");
     let linker = match target {
-        "x86_64-pc-windows-gnu" => " and apt-get install gcc-mingw-w64-x86-64",
+        "x86_64-pc-windows-gnu" => " and apt-get install gcc-mingw-w64-x86-64-win32",
         "aarch64-unknown-linux-gnu" => {
             " and apt-get install gcc-aarch64-linux-gnu libc6-dev-arm64-cross"
         }
@@ -192,7 +201,7 @@ fn install_hint(target: &str) -> String {
         }
         _ => "",
     };
-    format!("`bash {INSTALL_SCRIPT}` (offline Debian route: rustc-web, cargo-web, rust-web-src), or {rustup}{linker}")
+    format!("`bash {INSTALL_SCRIPT}` (offline Debian route: rustc-web, cargo-web, rust-web-src, rust-web-llvm), or {rustup}{linker}")
 }
 
 /// The linker of `target`, or what is missing.
@@ -207,7 +216,7 @@ fn linker(target: &'static str) -> Result<Linker, Missing> {
         "x86_64-pc-windows-gnu" => find_program(&["x86_64-w64-mingw32-gcc"])
             .map(Linker::Gcc)
             .ok_or_else(|| {
-                missing("no linker x86_64-w64-mingw32-gcc (Debian gcc-mingw-w64-x86-64)")
+                missing("no linker x86_64-w64-mingw32-gcc (Debian gcc-mingw-w64-x86-64-win32)")
             }),
         "aarch64-unknown-linux-gnu" => find_program(&["aarch64-linux-gnu-gcc"])
             .map(Linker::Gcc)
@@ -250,6 +259,16 @@ pub fn find(target: &'static str) -> Result<TargetToolchain, Missing> {
     }
     let (rustc, cargo) = (PathBuf::from(DEBIAN_RUSTC), PathBuf::from(DEBIAN_CARGO));
     if rustc.is_file() && cargo.is_file() && has_std_source(&rustc) {
+        // rustc-web strips the Apple targets with its own rust-objcopy (rust-web-llvm).
+        if target.ends_with("apple-darwin") && !rust_objcopy(&rustc) {
+            return Err(Missing {
+                target,
+                what: "Debian's rustc-web has no rust-objcopy, which strips the Apple targets \
+                       (Debian rust-web-llvm)"
+                    .into(),
+                install: install_hint(target),
+            });
+        }
         return Ok(TargetToolchain {
             target,
             cargo,
