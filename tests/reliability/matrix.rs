@@ -175,11 +175,7 @@ fn set_state_from_n3(f: &Fmu) -> fmi2Status {
 #[test]
 fn misuse_matrix_part_1() {
     let cases = cases();
-    // README.md and docs/reliability.md state the case counts (97 + 13 + 28 = 138).
-    assert_eq!(
-        cases.len(),
-        97,
-        "update the counts in README.md and docs/reliability.md"
-    );
+    // docs/reliability.md states the case counts (97 + 13 + 28 = 138).
+    assert_eq!(cases.len(), 97, "update the counts in docs/reliability.md");
     run_matrix(&cases);
 }

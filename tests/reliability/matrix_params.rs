@@ -170,21 +170,13 @@ fn rule_cases() -> Vec<Case> {
 #[test]
 fn misuse_matrix_part_2_nan_and_inf() {
     let cases = nan_inf_cases();
-    assert_eq!(
-        cases.len(),
-        13,
-        "update the counts in README.md and docs/reliability.md"
-    );
+    assert_eq!(cases.len(), 13, "update the counts in docs/reliability.md");
     run_matrix(&cases);
 }
 
 #[test]
 fn misuse_matrix_part_2_parameter_rules() {
     let cases = rule_cases();
-    assert_eq!(
-        cases.len(),
-        28,
-        "update the counts in README.md and docs/reliability.md"
-    );
+    assert_eq!(cases.len(), 28, "update the counts in docs/reliability.md");
     run_matrix(&cases);
 }
