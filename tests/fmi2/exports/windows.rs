@@ -68,7 +68,7 @@ fn dll_exports_exactly_the_fmi2_and_fmi3_functions() {
 #[test]
 fn every_function_resolves_with_get_proc_address() {
     let module = load();
-    for name in FMI2_CS_FUNCTION_NAMES.iter().chain(&FMI3_FUNCTION_NAMES) {
+    for name in FMI2_CS_FUNCTION_NAMES.iter().chain(FMI3_FUNCTION_NAMES) {
         let c = CString::new(*name).expect("name");
         // SAFETY: `module` is a live module handle; `c` is NUL-terminated.
         let sym = unsafe { GetProcAddress(module, c.as_ptr()) };
