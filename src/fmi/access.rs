@@ -76,19 +76,15 @@ fn wrong_type<V: Version>(vr: u32, name: &str, have: VarType, want: &str) -> Fai
 }
 
 /// Entry k of a state-sized vector, for the state variables of the table, which name the
-/// state vector of the default parameters only.
-fn state_entry(x: &[f64], k: usize, v: &Variable) -> Result<f64, Failure> {
-    let want = crate::variables::state_variables().len();
-    if x.len() != want {
-        return Err(Failure::error(format!(
-            "{} (value reference {}) names an element of the state vector of the \
-             modelDescription ({want} states); these parameters give {} states",
-            v.name,
-            v.vr,
-            x.len()
-        )));
+/// state vector of the default parameters only (n = 5, with inertia). Under other
+/// parameters (possible in Co-Simulation, whose importers may read every variable) the
+/// entry is not defined: NaN, not an error, so that reading all variables never fails.
+fn state_entry(x: &[f64], k: usize) -> f64 {
+    if x.len() == crate::variables::state_variables().len() {
+        x[k]
+    } else {
+        f64::NAN
     }
-    Ok(x[k])
 }
 
 fn no_value(vr: u32) -> Failure {
@@ -161,8 +157,8 @@ impl<V: Version> Instance<V> {
                     Slot::Input(which) => core.input(which),
                     Slot::Output(id) => core.outputs().get(id),
                     Slot::Calculated(id) => core.constants().get(id),
-                    Slot::State(k) => state_entry(core.state_vector(), k, v)?,
-                    Slot::Derivative(k) => state_entry(core.derivatives(), k, v)?,
+                    Slot::State(k) => state_entry(core.state_vector(), k),
+                    Slot::Derivative(k) => state_entry(core.derivatives(), k),
                     _ => return Err(no_value(vr)),
                 },
             };

@@ -668,3 +668,59 @@ fn every_variable_reads_in_every_state_like_the_compliance_checker() {
     assert_eq!(fmu.terminate(), fmi2OK);
     read_all(&fmu, "terminated");
 }
+
+/// The state variables of the table (`Q_cell[k]`, `theta[k]`, `omega[k]`, `der(...)`) name the
+/// default state vector (n = 5, with inertia). A Co-Simulation instance with other
+/// parameters must still answer a read of every Real variable, as importers that observe
+/// all variables do (libcosim): those entries are NaN, every other one is as before.
+#[test]
+fn reading_every_real_variable_works_under_any_state_layout() {
+    let all: Vec<u32> = trilayer_fmu::variables::variables()
+        .iter()
+        .filter(|v| v.ty == trilayer_fmu::variables::VarType::Real)
+        .map(|v| v.vr)
+        .collect();
+    let states: Vec<u32> = all
+        .iter()
+        .copied()
+        .filter(|&r| {
+            let name = &trilayer_fmu::variables::variables()[r as usize].name;
+            ["Q_cell[", "theta[", "omega[", "der("]
+                .iter()
+                .any(|p| name.starts_with(p))
+        })
+        .collect();
+    assert!(states.len() >= 22, "the default state vector's variables");
+    for (n, massless) in [(5, false), (5, true), (10, false), (2, false)] {
+        let fmu = Fmu::new("layout");
+        assert_eq!(fmu.set_integer(&[vr("n")], &[n]), fmi2OK);
+        assert_eq!(
+            fmu.set_boolean(&[vr("massless")], &[massless as i32]),
+            fmi2OK
+        );
+        assert_eq!(fmu.set_real(&[vr("U")], &[1.0]), fmi2OK);
+        fmu.init();
+        assert_eq!(fmu.do_step(0.0, 0.01), fmi2OK);
+        let (st, values) = fmu.get_real(&all);
+        assert_eq!(
+            st,
+            fmi2OK,
+            "n = {n}, massless = {massless}: {}",
+            fmu.last_message()
+        );
+        for (r, x) in all.iter().zip(&values) {
+            let default_layout = n == 5 && !massless;
+            if states.contains(r) && !default_layout {
+                assert!(
+                    x.is_nan(),
+                    "vr {r} under n = {n}, massless = {massless}: {x}"
+                );
+            } else {
+                assert!(
+                    x.is_finite(),
+                    "vr {r} under n = {n}, massless = {massless}: {x}"
+                );
+            }
+        }
+    }
+}
