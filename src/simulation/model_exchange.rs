@@ -138,27 +138,7 @@ impl Simulation {
                 out.len()
             )));
         }
-        if let Some(k) = seed.iter().position(|v| !v.is_finite()) {
-            return Err(SimError::Argument(format!(
-                "seed {k} = {} is not finite",
-                seed[k]
-            )));
-        }
-        let lin = self.linearization()?;
-        let dim = lin.a.nrows();
-        let bad = |k: usize| k >= dim;
-        if let Some(k) = unknowns.iter().find_map(|u| match u {
-            Unknown::Derivative(k) | Unknown::State(k) if bad(*k) => Some(*k),
-            _ => None,
-        }) {
-            return Err(SimError::Argument(format!("no state {k} (dim {dim})")));
-        }
-        if let Some(k) = knowns.iter().find_map(|u| match u {
-            Known::State(k) if bad(*k) => Some(*k),
-            _ => None,
-        }) {
-            return Err(SimError::Argument(format!("no state {k} (dim {dim})")));
-        }
+        let lin = self.checked_linearization(unknowns, knowns, seed)?;
         for (o, u) in out.iter_mut().zip(unknowns) {
             *o = knowns
                 .iter()
@@ -189,22 +169,47 @@ impl Simulation {
                 out.len()
             )));
         }
+        let lin = self.checked_linearization(unknowns, knowns, seed)?;
+        for (o, k) in out.iter_mut().zip(knowns) {
+            *o = unknowns
+                .iter()
+                .zip(seed)
+                .map(|(u, s)| s * partial(lin, *u, *k))
+                .sum();
+        }
+        Ok(())
+    }
+
+    /// The linearization at `time()`, after checking what both products need: a finite
+    /// seed and state indices inside the state vector.
+    fn checked_linearization(
+        &mut self,
+        unknowns: &[Unknown],
+        knowns: &[Known],
+        seed: &[f64],
+    ) -> Result<&Linearization, SimError> {
         if let Some(k) = seed.iter().position(|v| !v.is_finite()) {
             return Err(SimError::Argument(format!(
                 "seed {k} = {} is not finite",
                 seed[k]
             )));
         }
-        // Column j of the transposed product is the directional derivative along e_j,
-        // weighted by the seed: one pass over the entries, no matrix formed.
-        let mut column = vec![0.0; unknowns.len()];
-        let mut result = vec![0.0; knowns.len()];
-        for (j, k) in knowns.iter().enumerate() {
-            self.directional_derivative(unknowns, std::slice::from_ref(k), &[1.0], &mut column)?;
-            result[j] = column.iter().zip(seed).map(|(c, s)| c * s).sum();
+        let lin = self.linearization()?;
+        let dim = lin.a.nrows();
+        let bad = |k: usize| k >= dim;
+        if let Some(k) = unknowns.iter().find_map(|u| match u {
+            Unknown::Derivative(k) | Unknown::State(k) if bad(*k) => Some(*k),
+            _ => None,
+        }) {
+            return Err(SimError::Argument(format!("no state {k} (dim {dim})")));
         }
-        out.copy_from_slice(&result);
-        Ok(())
+        if let Some(k) = knowns.iter().find_map(|u| match u {
+            Known::State(k) if bad(*k) => Some(*k),
+            _ => None,
+        }) {
+            return Err(SimError::Argument(format!("no state {k} (dim {dim})")));
+        }
+        Ok(lin)
     }
 }
 
